@@ -1,5 +1,6 @@
 #include "devices.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -50,7 +51,16 @@ DeviceSet open_devices(const config::Config& cfg) {
 
   d.sensors = take<io::ToolSensors>(io::IioToolSensors::open(cfg.sensors), d.errors);
 
-  io::Opened<io::SdlJoystick> js = io::SdlJoystick::open(cfg.joystick);
+  // A hand-held stick is pumped eight times per cycle (at most 1 kHz, at least 50 Hz): fresh
+  // enough for any cycle, and at 150 ms the pump wakes 53 times a second instead of 1,000. A
+  // script keeps the 1 kHz pump: read() waits for the pump to play the cycle's run time, and
+  // the cycle may not wake it (no locks in the cycle).
+  io::SdlJoystickOptions joystick = cfg.joystick;
+  if (joystick.source == io::JoystickSource::sdl) {
+    joystick.poll_period_ns = std::clamp<util::Nanos>(util::seconds_to_ns(cfg.cycle.period_s / 8.0),
+                                                      1'000'000, 20'000'000);
+  }
+  io::Opened<io::SdlJoystick> js = io::SdlJoystick::open(joystick);
   if (!js.ok()) {
     d.errors.push_back(js.error());
   } else if (std::unique_ptr<io::SdlJoystick> stick = js.take();

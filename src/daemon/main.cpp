@@ -28,6 +28,7 @@ int run(const daemon::Options& opt) {
   // start-up waits for it (a SIGUSR1 would otherwise kill the process) and no thread started
   // later inherits them unblocked.
   daemon::block_signals();
+  const std::vector<std::string> memory_warnings = runtime::prepare_process_memory();
   const config::LoadResult loaded = config::load_file(opt.config_path);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.message().c_str());
@@ -36,6 +37,7 @@ int run(const daemon::Options& opt) {
   const config::Config& cfg = *loaded.config;
   spdlog::set_level(spdlog::level::from_str(cfg.telemetry.log_level));
   spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+  for (const std::string& w : memory_warnings) spdlog::warn("{}", w);
 
   daemon::DeviceSet dev = daemon::open_devices(cfg);
   if (!dev.errors.empty()) {

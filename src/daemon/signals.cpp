@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+
 #include <csignal>
 #include <ctime>
 
@@ -41,6 +43,7 @@ SignalThread::~SignalThread() {
 }
 
 void SignalThread::run() {
+  pthread_setname_np(pthread_self(), "contourd-sig");
   const sigset_t set = handled_signals();
   const timespec tick{0, 100'000'000};
   while (!quit_.load()) {

@@ -1,5 +1,6 @@
 #include "contourd/runtime/telemetry_writer.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <cerrno>
@@ -29,7 +30,10 @@ TelemetryWriter::TelemetryWriter(TelemetryChannel& channel, const std::string& c
     }
     std::fprintf(csv_, "%s\n", csv_header());
   }
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "contourd-log");
+    run();
+  });
 }
 
 TelemetryWriter::~TelemetryWriter() { stop(); }

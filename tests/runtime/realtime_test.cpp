@@ -5,8 +5,16 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <string>
 
+#include <pthread.h>
+#include <sys/mman.h>
 #include <unistd.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include <thread>
 
 namespace contourd::runtime {
 namespace {
@@ -18,6 +26,94 @@ config::RealtimeConfig nothing_but_pm_qos(int us) {
   rt.cpu = -1;
   rt.cpu_dma_latency_us = us;
   return rt;
+}
+
+TEST(Realtime, ThreadsStartedAfterPreparingHaveSmallStacks) {
+  const auto stack_of_a_new_thread = [] {
+    std::size_t bytes = 0;
+    std::thread([&bytes] {
+      pthread_attr_t attr;
+      ASSERT_EQ(pthread_getattr_np(pthread_self(), &attr), 0);
+      ASSERT_EQ(pthread_attr_getstacksize(&attr, &bytes), 0);
+      pthread_attr_destroy(&attr);
+    }).join();
+    return bytes;
+  };
+  EXPECT_GT(stack_of_a_new_thread(), helper_thread_stack_bytes);  // glibc's default, 8 MiB here
+  // (Under a sanitizer, which owns malloc, mallopt cannot bound the arenas: that one warning.)
+  for (const std::string& w : prepare_process_memory()) {
+    EXPECT_EQ(w.find("stack"), std::string::npos) << w;
+  }
+  EXPECT_EQ(stack_of_a_new_thread(), helper_thread_stack_bytes);
+}
+
+struct Mapping {
+  long size_kib = -1;
+  long rss_kib = -1;
+  long locked_kib = -1;
+};
+
+// The smaps entry of the mapping that holds `address`.
+Mapping mapping_of(const void* address) {
+  const auto at = reinterpret_cast<unsigned long>(address);
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  Mapping m;
+  while (std::getline(smaps, line)) {
+    unsigned long lo = 0;
+    unsigned long hi = 0;
+    char dash = 0;
+    std::istringstream head(line);
+    if (head >> std::hex >> lo >> dash >> hi && dash == '-') {
+      if (inside) break;
+      inside = at >= lo && at < hi;
+      continue;
+    }
+    if (!inside) continue;
+    std::istringstream field(line);
+    std::string key;
+    long kib = 0;
+    field >> key >> kib;
+    if (key == "Size:") m.size_kib = kib;
+    if (key == "Rss:") m.rss_kib = kib;
+    if (key == "Locked:") m.locked_kib = kib;
+  }
+  return m;
+}
+
+TEST(Realtime, TheCycleLibrariesAreTheOnesItCalls) {
+  EXPECT_TRUE(is_cycle_library("/usr/lib/x86_64-linux-gnu/libc.so.6"));
+  EXPECT_TRUE(is_cycle_library("/usr/lib/x86_64-linux-gnu/libSDL2-2.0.so.0.2600.5"));
+  EXPECT_TRUE(is_cycle_library("/lib64/ld-linux-x86-64.so.2"));
+  EXPECT_TRUE(is_cycle_library("libgpiod.so.2"));
+  EXPECT_FALSE(is_cycle_library("/usr/lib/x86_64-linux-gnu/libasound.so.2.0.0"));
+  EXPECT_FALSE(is_cycle_library("/usr/lib/x86_64-linux-gnu/libcrypt.so.1"));
+  EXPECT_FALSE(is_cycle_library("/usr/lib/x86_64-linux-gnu/libX11.so.6"));
+}
+
+TEST(Realtime, LockingMakesTheHeapAndTheCodeResident) {
+  // A block allocated before the set-up and never touched (glibc maps it on its own), and this
+  // program's code: both locked and resident afterwards, not merely locked on a future fault.
+  constexpr std::size_t block_bytes = 4 * 1024 * 1024;
+  void* block = std::malloc(block_bytes);
+  ASSERT_NE(block, nullptr);
+  config::RealtimeConfig rt = nothing_but_pm_qos(-1);
+  rt.lock_memory = true;
+  const RealtimeReport report = apply_realtime(rt);
+  if (!report.memory_locked) {
+    std::free(block);
+    GTEST_SKIP() << "memory locking not permitted here: " << report.warnings.front();
+  }
+  const Mapping heap = mapping_of(block);
+  const Mapping code = mapping_of(reinterpret_cast<const void*>(&mapping_of));
+  munlockall();
+  std::free(block);
+  EXPECT_GE(heap.size_kib, static_cast<long>(block_bytes / 1024));
+  EXPECT_EQ(heap.locked_kib, heap.size_kib);
+  EXPECT_EQ(heap.rss_kib, heap.size_kib);
+  EXPECT_GT(code.size_kib, 0);
+  EXPECT_EQ(code.locked_kib, code.size_kib);
 }
 
 TEST(Realtime, HoldsThePmQosRequestAsABinaryInt32) {

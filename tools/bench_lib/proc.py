@@ -46,6 +46,7 @@ def sample(pid):
     fields = _stat_fields(f"/proc/{pid}/stat")
     status = _status(f"/proc/{pid}/status")
     main_status = _status(f"/proc/{pid}/task/{pid}/status")
+    main_fields = _stat_fields(f"/proc/{pid}/task/{pid}/stat")
     total_ns = 0
     per_thread = {}
     for tid in threads(pid):
@@ -64,6 +65,12 @@ def sample(pid):
         "cycle_thread_cpu_ns": _schedstat_ns(f"/proc/{pid}/task/{pid}/schedstat"),
         "cycle_thread_voluntary_switches": int(main_status["voluntary_ctxt_switches"]),
         "cycle_thread_involuntary_switches": int(main_status["nonvoluntary_ctxt_switches"]),
+        # Page faults (proc(5) fields 10 and 12): after mlock, a fault in the window is a page
+        # the real-time set-up left out.
+        "minor_faults": int(fields[7]),
+        "major_faults": int(fields[9]),
+        "cycle_thread_minor_faults": int(main_fields[7]),
+        "cycle_thread_major_faults": int(main_fields[9]),
         "vm_hwm_kib": _kib(status["VmHWM"]),
         "vm_rss_kib": _kib(status["VmRSS"]),
         "vm_lck_kib": _kib(status.get("VmLck", "0 kB")),

@@ -157,18 +157,32 @@ def _profile(p):
                    "read).\n\n") + _table(("system call", "per cycle", "of which failed"), rows)
 
 
+def _faults(u):
+    f = u.get("page_faults_in_window")
+    if f is None:
+        return "not sampled"
+    return (f"{f['cycle_thread_minor']}, {f['cycle_thread_major']} / {f['process_minor']}, "
+            f"{f['process_major']}")
+
+
 def _resources(p):
     head = "## 4. Resources\n\n"
     if p["status"] != "ok":
         return head + _not_ok(p)
     rows = [(f"{u['period_ms']:g} ms", u["cycles_sampled"], u["peak_rss_kib"], u["locked_kib"],
              u["cpu_us_per_cycle_process"], u["cpu_us_per_cycle_cycle_thread"],
-             u["cpu_us_per_cycle_stat_ticks"], u["cpu_percent"], u["context_switches_per_cycle"])
+             u["cpu_us_per_cycle_stat_ticks"], u["cpu_percent"], u["context_switches_per_cycle"],
+             _faults(u))
             for u in p["usage"]]
     text = head + _table(("cycle", "cycles sampled", "peak RSS KiB (VmHWM)", "locked KiB",
                           "CPU µs / cycle (process)", "CPU µs / cycle (cycle thread)",
-                          "CPU µs / cycle (stat ticks)", "CPU %", "context switches / cycle"),
+                          "CPU µs / cycle (stat ticks)", "CPU %", "context switches / cycle",
+                          "page faults in the window, cycle thread / process (minor, major)"),
                          rows)
+    text += ("\n\nMemory is locked with `MCL_ONFAULT`, then every mapping populated except the "
+             "code and data of shared objects the cycle and its device threads never call "
+             "(`cycle_libraries` in src/runtime/realtime.cpp): the page-fault count shows whether "
+             "the cycle touched a page left out.")
     text += ("\n\nCPU time from `/proc/PID/task/*/schedstat` (ns) and from `/proc/PID/stat` "
              "utime+stime (clock ticks, coarse) over the measured window only. Per thread "
              "(µs per cycle, % of one core):\n\n")

@@ -21,6 +21,11 @@ def usage(result):
         "rss_kib": b["vm_rss_kib"],
         "locked_kib": b["vm_lck_kib"],
         "threads": b["threads"],
+        "page_faults_in_window": {
+            "cycle_thread_minor": b["cycle_thread_minor_faults"] - a["cycle_thread_minor_faults"],
+            "cycle_thread_major": b["cycle_thread_major_faults"] - a["cycle_thread_major_faults"],
+            "process_minor": b["minor_faults"] - a["minor_faults"],
+            "process_major": b["major_faults"] - a["major_faults"]},
         "cpu_us_per_cycle_process": round((b["process_cpu_ns"] - a["process_cpu_ns"]) /
                                           cycles / 1e3, 2),
         "cpu_us_per_cycle_cycle_thread": round((b["cycle_thread_cpu_ns"] -

@@ -2,7 +2,9 @@
 // Real-time set-up of the calling thread (the cycle): SCHED_FIFO at the configured priority,
 // mlockall, a prefaulted stack, optional CPU affinity. What is not permitted is reported as one
 // warning each and the daemon runs on without it.
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "contourd/config/config.hpp"
@@ -17,10 +19,39 @@ struct RealtimeReport {
   std::vector<std::string> warnings;
 };
 
+/// The shared objects whose code runs in the cycle or its device threads (the joystick pump, a
+/// gpiod wait): realtime.lock_memory locks them whole. SDL2 drags in some forty audio, X11,
+/// compression and crypto libraries (9 MiB resident when locked) that a joystick never calls:
+/// those are locked only as far as they are touched (MCL_ONFAULT), so a page once used stays
+/// resident. tools/bench counts the cycle thread's page faults after the warm-up to prove the
+/// list right. Matched against the start of the file name.
+inline constexpr std::string_view cycle_libraries[] = {
+    "ld-linux", "libc.so", "libm.so", "libstdc++", "libgcc_s", "libSDL2", "libgpiod"};
+bool is_cycle_library(std::string_view path);
+
 /// Applies everything to the calling thread; a PM QoS request (realtime.cpu_dma_latency_us) is
 /// held until release_realtime() or the end of the process (the kernel drops it on close).
+/// realtime.lock_memory: everything mapped is locked and populated (heap, the telemetry queue,
+/// thread stacks, the executable, the cycle_libraries) except other shared objects; a prefaulted
+/// stack.
 RealtimeReport apply_realtime(const config::RealtimeConfig& rt,
                               const char* pm_qos_device = "/dev/cpu_dma_latency");
 void release_realtime();
+
+/// Helper threads (joystick pump, telemetry writer, signals) need little stack; glibc's default
+/// is 8 MiB each, and mlockall makes all of it resident. ThreadSanitizer's instrumented frames
+/// and its runtime's own calls need several times more (at 256 KiB its daemon sent nothing).
+#if defined(__SANITIZE_THREAD__)
+constexpr std::size_t helper_thread_stack_bytes = 2 * 1024 * 1024;
+#else
+constexpr std::size_t helper_thread_stack_bytes = 256 * 1024;
+#endif
+/// glibc gives each thread that allocates its own malloc arena (64 MiB reserved each, locked by
+/// mlockall as it grows): two are plenty for a process whose cycle does not allocate.
+constexpr int malloc_arenas = 2;
+
+/// Call first, before any thread starts: the stack size of every thread started later and the
+/// number of malloc arenas. A refusal is a warning in the result; the daemon runs on without.
+std::vector<std::string> prepare_process_memory();
 
 }  // namespace contourd::runtime
