@@ -118,6 +118,11 @@ sensors:
                              # default: /sys/bus/iio/devices
   device: 0                  # IIO device: the content of its `name` file, or the index N of
                              # iio:deviceN. default: 0
+  file_access: auto          # How each cycle reads the raw values: pread (files opened once,
+                             # read in place: what sysfs does), reopen (open/read/close each
+                             # time: a tree whose files are replaced by rename, as the virtual
+                             # cell's), auto (pread on sysfs, reopen elsewhere); auto | pread |
+                             # reopen. default: auto
   stuck_after_s: 2.0         # A raw reading unchanged for this long while moving is a fault
                              # (stuck potentiometer), s; more than 0. default: 2
   dz_range_mm: 12.0          # |dz| beyond this is a fault (lost contact / end of stroke), mm;

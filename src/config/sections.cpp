@@ -39,6 +39,11 @@ constexpr std::array<Choice<SyncSource>, 3> sync_choices{{
     {"robot", SyncSource::robot},
     {"timer", SyncSource::timer},
 }};
+constexpr std::array<Choice<io::IioFileAccess>, 3> file_access_choices{{
+    {"auto", io::IioFileAccess::automatic},
+    {"pread", io::IioFileAccess::pread},
+    {"reopen", io::IioFileAccess::reopen},
+}};
 constexpr std::array<Choice<io::JoystickSource>, 2> joystick_choices{{
     {"sdl", io::JoystickSource::sdl},
     {"script", io::JoystickSource::script},
@@ -290,6 +295,7 @@ SensorRanges read_sensors(MapReader& top, SensorsConfig& s) {
   MapReader m = top.child("sensors", Need::required);
   m.text("sysfs_root", s.sysfs_root, Need::optional);
   m.text("device", s.device, Need::optional);
+  m.choice("file_access", s.file_access, Need::optional, file_access_choices);
   m.number("stuck_after_s", s.stuck_after_s, Need::optional, above(0.0, "s"));
   const Field dz_range = m.number("dz_range_mm", s.dz_range_mm, Need::optional, above(0.0, "mm"));
   const Field theta_range = m.number("theta_range_deg", s.theta_range_deg, Need::optional,

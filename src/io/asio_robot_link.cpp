@@ -14,6 +14,8 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 
+#include "stamped_receive.hpp"
+
 namespace contourd::io {
 namespace {
 
@@ -22,9 +24,12 @@ using tcp = asio::ip::tcp;
 using util::Nanos;
 
 constexpr Nanos initial_backoff_ns = 100'000'000;  // first reconnect delay: 100 ms
-// Frames read per poll() at most, so one call stays bounded against a flooding peer; the rest
-// stay in the socket for the next call.
-constexpr int max_frames_per_poll = 64;
+// The socket is read into a buffer of several frames: a read that does not fill it has drained
+// the socket (a stream socket returns what it holds), so no read ends in EAGAIN once data came.
+constexpr std::size_t receive_buffer_frames = 16;
+// Reads per poll() at most (64 frames), so one call stays bounded against a flooding peer; the
+// rest stay in the socket for the next call.
+constexpr int max_reads_per_poll = 4;
 // A small kernel send buffer: a robot that stops reading shows up as refused sends (and then as
 // a stalled peer) after a few KiB, instead of megabytes of stale commands queued for it to run
 // when it resumes. Linux doubles the value and enforces its own minimum.
@@ -184,9 +189,13 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
   bool blocked = false;  // the socket refused bytes we had to write
   Nanos blocked_since_ns = 0;
 
-  // --- reading: one frame assembled at a time ---
+  // --- reading: received bytes, whole frames taken from the front; `assembly` is the frame being
+  // decoded ---
+  std::array<std::byte, protocol::frame_size * receive_buffer_frames> received{};
+  std::size_t received_len = 0;
   protocol::Frame assembly{};
-  std::size_t assembly_len = 0;
+  bool drained_by_wait = false;  // wait_status() just read the socket dry: poll() need not
+
   bool have_status = false;      // a status frame arrived on this connection
   std::uint64_t unconsumed = 0;  // status frames not yet reported by wait_status()
 
@@ -229,7 +238,8 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     run_io();  // lets a cancelled async_connect complete (and be ignored) now
     pending_len = 0;
     blocked = false;
-    assembly_len = 0;
+    received_len = 0;
+    drained_by_wait = false;
     unconsumed = 0;
     latest = StatusEvent{};
     schedule_reconnect();
@@ -243,6 +253,8 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     if (!ec) socket.set_option(tcp::no_delay(true), ec);
     if (!ec) socket.set_option(asio::socket_base::send_buffer_size(send_buffer_bytes), ec);
     if (!ec) socket.non_blocking(true, ec);
+    // Refused, a frame is stamped when it is read (after the cycle's wake-up): stats say which.
+    if (!ec) enable_receive_timestamps(socket.native_handle());
     if (ec) {
       set_error("cannot open a socket: %s", describe(ec));
       close_connection(false);
@@ -324,7 +336,7 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     return ppoll(&fd, 1, &zero, nullptr) == 1 && (fd.revents & POLLOUT) != 0;
   }
 
-  void handle_frame() {
+  void handle_frame(Nanos arrived_ns) {
     const protocol::StatusDecode decoded = protocol::decode_status(assembly);
     if (!decoded.frame) {
       ++stats.protocol_errors;
@@ -358,19 +370,25 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     stats.commands_behind = stats.last_sent_seq - stats.last_status_seq;
     ++stats.status_frames;
     ++unconsumed;
-    latest = StatusEvent{frame, now_ns};
+    latest = StatusEvent{frame, arrived_ns};
   }
 
   void read_frames() {
-    for (int frames = 0; frames < max_frames_per_poll && state == LinkState::connected;) {
-      boost::system::error_code ec;
-      const std::size_t n = socket.read_some(
-          asio::buffer(assembly.data() + assembly_len, protocol::frame_size - assembly_len), ec);
-      if (ec == asio::error::would_block || ec == asio::error::try_again) return;
-      if (ec == asio::error::eof) {
-        if (assembly_len > 0) {
+    for (int reads = 0; reads < max_reads_per_poll && state == LinkState::connected; ++reads) {
+      const std::size_t space = received.size() - received_len;
+      const StampedRead r =
+          receive_stamped(socket.native_handle(), received.data() + received_len, space, now_ns);
+      if (r.bytes < 0 && (r.error == EAGAIN || r.error == EWOULDBLOCK)) return;
+      if (r.bytes < 0 && r.error == EINTR) continue;
+      if (r.bytes < 0) {
+        set_error("receive failed: %s; connection closed", strerrordesc_np(r.error));
+        close_connection(false);
+        return;
+      }
+      if (r.bytes == 0) {
+        if (received_len > 0) {
           ++stats.protocol_errors;
-          set_error("peer closed the connection mid-frame (%zu of %zu bytes)", assembly_len,
+          set_error("peer closed the connection mid-frame (%zu of %zu bytes)", received_len,
                     protocol::frame_size);
         } else {
           set_error("peer closed the connection");
@@ -378,17 +396,21 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
         close_connection(false);
         return;
       }
-      if (ec) {
-        set_error("receive failed: %s; connection closed", describe(ec));
-        close_connection(false);
-        return;
+      received_len += static_cast<std::size_t>(r.bytes);
+      // The stamp is the newest data's: it belongs to the last whole frame of this read.
+      const Nanos arrived_ns = r.received_ns != 0 ? r.received_ns : now_ns;
+      const bool kernel_stamped = r.received_ns != 0;
+      std::size_t taken = 0;
+      while (received_len - taken >= protocol::frame_size && state == LinkState::connected) {
+        std::memcpy(assembly.data(), received.data() + taken, protocol::frame_size);
+        taken += protocol::frame_size;
+        handle_frame(arrived_ns);
+        if (kernel_stamped && state == LinkState::connected) ++stats.kernel_stamped_frames;
       }
-      assembly_len += n;
-      if (assembly_len == protocol::frame_size) {
-        assembly_len = 0;
-        ++frames;
-        handle_frame();
-      }
+      if (state != LinkState::connected) return;
+      std::memmove(received.data(), received.data() + taken, received_len - taken);
+      received_len -= taken;
+      if (static_cast<std::size_t>(r.bytes) < space) return;  // a short read: drained
     }
   }
 
@@ -406,6 +428,11 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
         }
         return;
       case LinkState::connected:
+        if (drained_by_wait && !blocked) {
+          drained_by_wait = false;  // the wait that just returned read the socket dry
+          return;
+        }
+        drained_by_wait = false;
         if (blocked) {
           if (pending_len > 0) {
             if (!flush_pending()) return;
@@ -424,10 +451,20 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
   }
 
   bool wait_status(Nanos deadline_ns) {
+    drained_by_wait = false;
+    // Connected with nothing to write, the socket is read only once ppoll() reports data: a
+    // read before the wait would return EAGAIN nearly every cycle.
+    bool read_now = state != LinkState::connected || blocked || unconsumed > 0;
     for (;;) {
-      poll(util::monotonic_now_ns());
+      const Nanos now = util::monotonic_now_ns();
+      if (read_now || state != LinkState::connected || blocked) {
+        poll(now);
+      } else {
+        now_ns = now;
+      }
       if (unconsumed > 0) {
         unconsumed = 0;
+        drained_by_wait = state == LinkState::connected;
         return true;
       }
       if (now_ns >= deadline_ns) return false;
@@ -455,7 +492,8 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
       }
       pollfd fd{socket.native_handle(), events, 0};
       const timespec timeout = util::to_timespec(std::max<Nanos>(wake_ns - now_ns, 0));
-      ppoll(&fd, 1, &timeout, nullptr);  // EINTR or readiness: poll() above sorts it out
+      // EINTR or readiness: poll() above sorts it out; a plain timeout needs no read.
+      read_now = ppoll(&fd, 1, &timeout, nullptr) != 0;
     }
   }
 

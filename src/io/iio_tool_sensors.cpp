@@ -1,6 +1,8 @@
 #include "contourd/io/iio_tool_sensors.hpp"
 
 #include <fcntl.h>
+#include <linux/magic.h>
+#include <sys/vfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -221,6 +223,14 @@ std::variant<IioChannel, std::string> open_channel(int dir_fd, const std::string
   return ch;
 }
 
+/// `automatic` decided by the file system of the device directory.
+IioFileAccess resolve_access(IioFileAccess wanted, int dir_fd) {
+  if (wanted != IioFileAccess::automatic) return wanted;
+  struct statfs info {};
+  if (::fstatfs(dir_fd, &info) == 0 && info.f_type == SYSFS_MAGIC) return IioFileAccess::pread;
+  return IioFileAccess::reopen;
+}
+
 }  // namespace
 
 Opened<IioToolSensors> IioToolSensors::open(const IioSensorOptions& config) {
@@ -239,24 +249,80 @@ Opened<IioToolSensors> IioToolSensors::open(const IioSensorOptions& config) {
       {channel_name(SensorChannel::theta_x), &config.theta_x},
       {channel_name(SensorChannel::theta_y), &config.theta_y}};
   std::array<IioChannel, 3> channels;
+  std::array<int, 3> raw_fds{-1, -1, -1};
+  const auto close_all = [&] {
+    for (int fd : raw_fds) {
+      if (fd >= 0) ::close(fd);
+    }
+    ::close(dir_fd);
+  };
+  const IioFileAccess access = resolve_access(config.file_access, dir_fd);
   for (std::size_t i = 0; i < 3; ++i) {
     auto ch = open_channel(dir_fd, device_path, wanted[i].first, *wanted[i].second);
     if (auto* channel_error = std::get_if<std::string>(&ch)) {
-      ::close(dir_fd);
+      close_all();
       return Result::failure(std::move(*channel_error));
     }
     channels[i] = std::get<IioChannel>(std::move(ch));
+    if (access == IioFileAccess::pread) {
+      raw_fds[i] = ::openat(dir_fd, channels[i].raw_name.data(), O_RDONLY | O_CLOEXEC);
+      if (raw_fds[i] < 0) {
+        const std::string message = std::string("sensors.channels.") + wanted[i].first + ": " +
+                                    channels[i].raw_path + ": " + errno_text(errno);
+        close_all();
+        return Result::failure(message);
+      }
+    }
   }
   return Result::device(std::unique_ptr<IioToolSensors>(
-      new IioToolSensors(std::move(device_path), dir_fd, std::move(channels))));
+      new IioToolSensors(std::move(device_path), dir_fd, std::move(channels), access, raw_fds)));
 }
 
 IioToolSensors::IioToolSensors(std::string device_path, int dir_fd,
-                               std::array<IioChannel, 3> channels)
-    : device_path_(std::move(device_path)), dir_fd_(dir_fd), channels_(std::move(channels)) {}
+                               std::array<IioChannel, 3> channels, IioFileAccess access,
+                               std::array<int, 3> raw_fds)
+    : device_path_(std::move(device_path)),
+      dir_fd_(dir_fd),
+      channels_(std::move(channels)),
+      access_(access),
+      raw_fds_(raw_fds) {}
 
 IioToolSensors::~IioToolSensors() {
+  for (int fd : raw_fds_) {
+    if (fd >= 0) ::close(fd);
+  }
   if (dir_fd_ >= 0) ::close(dir_fd_);
+}
+
+long IioToolSensors::read_raw_text(std::size_t channel, char* text, std::size_t size) const {
+  if (access_ == IioFileAccess::pread) {
+    // sysfs regenerates an attribute's text on every read from offset 0 of an open file.
+    ssize_t n = -1;
+    for (int attempt = 0; attempt < 3 && n < 0; ++attempt) {
+      n = ::pread(raw_fds_[channel], text, size, 0);
+      if (n < 0 && errno != EINTR) break;
+    }
+    return n;
+  }
+  // Opened afresh, relative to the device directory's descriptor: the virtual cell (like any
+  // writer that updates files safely) replaces each value file with rename(), and a descriptor
+  // kept open would go on reading the old, unlinked inode. openat also avoids a path walk from /
+  // and needs no string building.
+  int fd = -1;
+  for (int attempt = 0; attempt < 3 && fd < 0; ++attempt) {
+    fd = ::openat(dir_fd_, channels_[channel].raw_name.data(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0 && errno != EINTR) break;
+  }
+  if (fd < 0) return -1;
+  ssize_t n = -1;
+  for (int attempt = 0; attempt < 3 && n < 0; ++attempt) {
+    n = ::read(fd, text, size);
+    if (n < 0 && errno != EINTR) break;
+  }
+  const int read_errno = errno;
+  ::close(fd);
+  errno = read_errno;
+  return n;
 }
 
 SensorRead IioToolSensors::read() {
@@ -266,27 +332,9 @@ SensorRead IioToolSensors::read() {
     const IioChannel& ch = channels_[i];
     out.channel = static_cast<SensorChannel>(i);
 
-    // Open the attribute afresh every cycle, relative to the device directory's descriptor: the
-    // virtual cell (like any writer that updates files safely) replaces each value file with
-    // rename(), and a descriptor kept open would go on reading the old, unlinked inode. openat
-    // also avoids a path walk from / and needs no string building.
-    int fd = -1;
-    for (int attempt = 0; attempt < 3 && fd < 0; ++attempt) {
-      fd = ::openat(dir_fd_, ch.raw_name.data(), O_RDONLY | O_CLOEXEC);
-      if (fd < 0 && errno != EINTR) break;
-    }
-    if (fd < 0) {
-      out.fault = SensorFault::unreadable;
-      return out;
-    }
     // An int32 with its newline fits in 12 bytes; a fuller buffer means the content is not one.
     char text[24];
-    ssize_t n = -1;
-    for (int attempt = 0; attempt < 3 && n < 0; ++attempt) {
-      n = ::read(fd, text, sizeof text);
-      if (n < 0 && errno != EINTR) break;
-    }
-    ::close(fd);
+    const long n = read_raw_text(i, text, sizeof text);
     if (n < 0) {
       out.fault = SensorFault::unreadable;
       return out;

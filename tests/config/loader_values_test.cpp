@@ -70,6 +70,7 @@ TEST(ConfigLoaderValues, ShippedConfigLoadsWithItsValues) {
 
   EXPECT_EQ(c.sensors.sysfs_root, "/sys/bus/iio/devices");
   EXPECT_EQ(c.sensors.device, "0");
+  EXPECT_EQ(c.sensors.file_access, io::IioFileAccess::automatic);
   EXPECT_EQ(c.sensors.dz.index, 0u);
   EXPECT_EQ(c.sensors.theta_x.index, 1u);
   EXPECT_EQ(c.sensors.theta_y.index, 2u);
@@ -105,7 +106,7 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  EXPECT_EQ(all.size(), 114u);  // 11 sections and 103 keys below them
+  EXPECT_EQ(all.size(), 115u);  // 11 sections and 104 keys below them
 }
 
 TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
@@ -182,6 +183,7 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   const SensorsConfig& s = c.sensors;
   EXPECT_EQ(s.sysfs_root, "/tmp/iio");
   EXPECT_EQ(s.device, "ads1115");
+  EXPECT_EQ(s.file_access, io::IioFileAccess::pread);
   EXPECT_DOUBLE_EQ(s.stuck_after_s, 1.5);
   EXPECT_DOUBLE_EQ(s.dz_range_mm, 11.0);
   EXPECT_DOUBLE_EQ(s.theta_range_deg, 24.0);
@@ -280,6 +282,7 @@ TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   EXPECT_TRUE(c.joystick.script.empty());
   EXPECT_EQ(c.sensors.sysfs_root, "/sys/bus/iio/devices");
   EXPECT_EQ(c.sensors.device, "0");
+  EXPECT_EQ(c.sensors.file_access, io::IioFileAccess::automatic);
   EXPECT_DOUBLE_EQ(c.sensors.stuck_after_s, 2.0);
   EXPECT_DOUBLE_EQ(c.sensors.dz_range_mm, 12.0);
   EXPECT_DOUBLE_EQ(c.sensors.theta_range_deg, 25.0);

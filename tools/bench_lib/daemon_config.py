@@ -9,7 +9,9 @@ MID_COUNTS = 1500
 
 
 def write_sysfs_tree(root):
-    """iio:device0 with name, scale and three raw channels at mid range (a plate in contact)."""
+    """iio:device0 with name, scale and three raw channels at mid range (a plate in contact).
+    Written once and never replaced, so the daemon reads it as it reads a real sysfs
+    (`sensors.file_access: pread`: one pread per channel on descriptors opened at start-up)."""
     dev = os.path.join(root, "iio:device0")
     os.makedirs(dev, exist_ok=True)
     files = {"name": ADC_NAME, "in_voltage_scale": "1.0"}
@@ -60,6 +62,7 @@ joystick:
 sensors:
   sysfs_root: {sysfs_root}
   device: {ADC_NAME}
+  file_access: pread
   stuck_after_s: 100000
   channels:
     dz: {{index: 0, calibration: [[0, -15], [3000, 15]], max_mV: 3000}}

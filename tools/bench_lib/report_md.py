@@ -154,7 +154,10 @@ def _profile(p):
     return head + (f"The cycle thread under `strace -c` for {p['cycles_traced']} cycles "
                    f"(robot sync, 4 ms): {p['syscalls_per_cycle']} system calls per cycle, "
                    f"{p['failed_per_cycle']} of them returning an error (EAGAIN: nothing to "
-                   "read).\n\n") + _table(("system call", "per cycle", "of which failed"), rows)
+                   "read). The stand-in's sensor tree is written once, so the daemon reads it "
+                   "as a real sysfs (`sensors.file_access: pread`, one `pread` per channel); the "
+                   "virtual cell's files are replaced by rename and need `reopen` (open, read, "
+                   "close per channel).\n\n") + _table(("system call", "per cycle", "of which failed"), rows)
 
 
 def _faults(u):

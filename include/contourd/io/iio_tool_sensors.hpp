@@ -4,6 +4,7 @@
 // calibration per channel. Every path is resolved and checked once at start-up (open); read() is
 // the cycle-time part: a fixed number of bounded syscalls, no allocation.
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,13 @@ struct IioChannelOptions {
   bool operator==(const IioChannelOptions&) const = default;
 };
 
+/// How read() gets each raw value (`sensors.file_access`).
+enum class IioFileAccess : std::uint8_t {
+  automatic,  ///< pread on a real sysfs (fstatfs: SYSFS_MAGIC), reopen on any other file system
+  pread,      ///< each raw file opened once, then one pread per value: sysfs rereads in place
+  reopen,     ///< open, read, close per value: a tree whose files are replaced by rename()
+};
+
 /// The tool's ADC (`sensors.*` in config/contourd.yaml).
 struct IioSensorOptions {
   std::string sysfs_root = "/sys/bus/iio/devices";
@@ -34,6 +42,7 @@ struct IioSensorOptions {
   IioChannelOptions dz;
   IioChannelOptions theta_x;
   IioChannelOptions theta_y;
+  IioFileAccess file_access = IioFileAccess::automatic;
   bool operator==(const IioSensorOptions&) const = default;
 };
 
@@ -66,16 +75,23 @@ class IioToolSensors final : public ToolSensors {
   SensorRead read() override;
 
   const std::string& device_path() const { return device_path_; }
+  /// What `automatic` resolved to (never `automatic`).
+  IioFileAccess file_access() const { return access_; }
   const IioChannel& channel(SensorChannel c) const {
     return channels_[static_cast<std::size_t>(c)];
   }
 
  private:
-  IioToolSensors(std::string device_path, int dir_fd, std::array<IioChannel, 3> channels);
+  IioToolSensors(std::string device_path, int dir_fd, std::array<IioChannel, 3> channels,
+                 IioFileAccess access, std::array<int, 3> raw_fds);
+  /// The raw value's text, its length, or -1 (errno kept) when it cannot be read.
+  long read_raw_text(std::size_t channel, char* text, std::size_t size) const;
 
   std::string device_path_;
   int dir_fd_ = -1;  ///< the device directory, open for the process lifetime
   std::array<IioChannel, 3> channels_;
+  IioFileAccess access_ = IioFileAccess::reopen;
+  std::array<int, 3> raw_fds_{-1, -1, -1};  ///< open raw files (pread), else -1
 };
 
 }  // namespace contourd::io

@@ -16,10 +16,11 @@ struct LinkStats {
   std::uint32_t last_status_seq = 0;  ///< seq echoed by the last status frame
   std::uint32_t commands_behind = 0;  ///< last_sent_seq - last_status_seq
   std::uint64_t status_frames = 0;
-  std::uint64_t seq_gaps = 0;         ///< status seq jumped by more than one
-  std::uint64_t seq_echoes = 0;       ///< status seq repeated
-  std::uint64_t connects = 0;         ///< successful connections so far
-  std::uint64_t protocol_errors = 0;  ///< bad frames (connection closed on each)
+  std::uint64_t kernel_stamped_frames = 0;  ///< frames stamped with the kernel's receive time
+  std::uint64_t seq_gaps = 0;               ///< status seq jumped by more than one
+  std::uint64_t seq_echoes = 0;             ///< status seq repeated
+  std::uint64_t connects = 0;               ///< successful connections so far
+  std::uint64_t protocol_errors = 0;        ///< bad frames (connection closed on each)
   std::uint64_t send_failures = 0;
 };
 
@@ -27,7 +28,9 @@ enum class SendStatus : std::uint8_t { sent, not_connected, would_block, error }
 
 struct StatusEvent {
   protocol::StatusFrame frame;
-  util::Nanos t_ns = 0;  ///< arrival time, CLOCK_MONOTONIC
+  /// Arrival time, CLOCK_MONOTONIC: the kernel's receive time of the frame where the socket
+  /// gives it (LinkStats::kernel_stamped_frames), else the time it was read.
+  util::Nanos t_ns = 0;
 };
 
 class RobotLink {

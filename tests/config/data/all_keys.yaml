@@ -61,6 +61,7 @@ joystick:
 sensors:
   sysfs_root: /tmp/iio
   device: ads1115
+  file_access: pread
   stuck_after_s: 1.5
   dz_range_mm: 11
   theta_range_deg: 24

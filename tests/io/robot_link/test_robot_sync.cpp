@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <thread>
 
 #include "contourd/io/asio_robot_link.hpp"
@@ -38,8 +39,8 @@ TEST(RobotSync, AStatusFrameIsTheSync) {
   EXPECT_STREQ(sync.name(), "robot");
   ASSERT_TRUE(test::connect_to(link, robot)) << link.last_error();
 
-  ASSERT_TRUE(robot.send_status(status(0)));
   const Nanos before = monotonic_now_ns();
+  ASSERT_TRUE(robot.send_status(status(0)));
   const SyncEvent event = sync.wait(monotonic_now_ns() + 2000 * ms);
   const Nanos after = monotonic_now_ns();
   EXPECT_EQ(event.status, SyncStatus::ok);
@@ -48,6 +49,32 @@ TEST(RobotSync, AStatusFrameIsTheSync) {
   EXPECT_GE(event.t_ns, before);
   EXPECT_LE(event.t_ns, after);
   EXPECT_STREQ(event.error, "");
+}
+
+TEST(RobotSync, TheSyncTimeIsWhenTheFrameArrivedNotWhenItWasRead) {
+  FakeRobotServer robot;
+  const std::unique_ptr<AsioRobotLink> owned_link = test::open_link(loopback_config(robot.port()));
+  ASSERT_TRUE(owned_link);
+  AsioRobotLink& link = *owned_link;
+  RobotSync sync(link);
+  ASSERT_TRUE(test::connect_to(link, robot)) << link.last_error();
+
+  const Nanos sent_before = monotonic_now_ns();
+  ASSERT_TRUE(robot.send_status(status(0)));  // returns once the server's write() has returned
+  const Nanos sent_after = monotonic_now_ns();
+  std::this_thread::sleep_for(30ms);  // the frame waits in the socket, as behind a late wake-up
+  const Nanos wait_started = monotonic_now_ns();
+  const SyncEvent event = sync.wait(monotonic_now_ns() + 2000 * ms);
+  ASSERT_EQ(event.status, SyncStatus::ok);
+  EXPECT_EQ(link.stats().kernel_stamped_frames, 1u);
+  EXPECT_GE(event.t_ns, sent_before);
+  // Loopback stamps the frame inside the sender's write() unless the kernel is told to stamp
+  // at the receive queue instead (net.core.netdev_tstamp_prequeue = 0): then before the wait.
+  std::ifstream prequeue("/proc/sys/net/core/netdev_tstamp_prequeue");
+  int stamped_on_send = 1;
+  prequeue >> stamped_on_send;
+  EXPECT_LE(event.t_ns, stamped_on_send != 0 ? sent_after : wait_started);
+  EXPECT_LT(event.t_ns, wait_started);
 }
 
 TEST(RobotSync, NoStatusFrameByTheDeadlineIsATimeout) {

@@ -2,6 +2,9 @@
 // calibration arithmetic, and every start-up error and cycle-time fault.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -164,6 +167,49 @@ TEST(IioToolSensors, SeesEachAtomicReplacementOfTheRawFile) {
     ASSERT_EQ(r.fault, SensorFault::none);
     EXPECT_EQ(r.reading.raw[0], raw);
   }
+}
+
+TEST(IioToolSensors, AutomaticAccessReopensOutsideSysfs) {
+  // The temporary tree is not sysfs (fstatfs), and its files are replaced by rename().
+  SysfsTree tree;
+  add_adc(tree, 0, "ads1015");
+  auto sensors = open_ok(sensors_config(tree, "0"));
+  ASSERT_TRUE(sensors);
+  EXPECT_EQ(sensors->file_access(), IioFileAccess::reopen);
+}
+
+TEST(IioToolSensors, PreadRereadsEachOpenFileInPlace) {
+  // sysfs regenerates an attribute on each read of an open file; a tree file rewritten in place
+  // (same inode) behaves the same way, and the descriptors opened at start-up see every value.
+  SysfsTree tree;
+  add_adc(tree, 0, "ads1015");
+  IioSensorOptions c = sensors_config(tree, "0");
+  c.file_access = IioFileAccess::pread;
+  auto sensors = open_ok(c);
+  ASSERT_TRUE(sensors);
+  EXPECT_EQ(sensors->file_access(), IioFileAccess::pread);
+  const std::string path = tree.root() + "/" + SysfsTree::raw_file(0, 0);
+  for (const char* text : {"2100\n", "19\n", "2999\n"}) {
+    std::FILE* f = std::fopen(path.c_str(), "r+");  // same inode: truncated and rewritten
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(ftruncate(fileno(f), 0), 0);
+    std::fputs(text, f);
+    std::fclose(f);
+    const SensorRead r = sensors->read();
+    ASSERT_EQ(r.fault, SensorFault::none) << text;
+    EXPECT_EQ(r.reading.raw[0], std::stoi(text));
+  }
+}
+
+TEST(IioToolSensors, PreadOfAFileMissingAtOpenNamesTheChannel) {
+  SysfsTree tree;
+  add_adc(tree, 0, "ads1015");
+  tree.remove(SysfsTree::raw_file(0, 1));
+  IioSensorOptions c = sensors_config(tree, "0");
+  c.file_access = IioFileAccess::pread;
+  const std::string error = open_error(c);
+  EXPECT_NE(error.find("theta_x"), std::string::npos) << error;
+  EXPECT_NE(error.find("in_voltage1_raw"), std::string::npos) << error;
 }
 
 TEST(IioToolSensors, NoDeviceWithThatName) {
