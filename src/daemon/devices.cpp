@@ -32,6 +32,22 @@ bool wait_connected(io::Joystick& js, std::chrono::milliseconds limit) {
 
 }  // namespace
 
+util::Nanos joystick_pump_period_ns(const config::Config& cfg) {
+  constexpr util::Nanos fastest_ns = 1'000'000;
+  constexpr util::Nanos slowest_ns = 20'000'000;
+  if (cfg.joystick.source == io::JoystickSource::script) {
+    // The cycle hands the script its run time before the sync delay and reads the stick after
+    // it; the cycle may not wake the pump (no locks, no extra system call), so the pump looks
+    // twice within the delay.
+    return std::clamp<util::Nanos>(util::seconds_to_ns(cfg.cycle.sync_delay_s / 2.0), fastest_ns,
+                                   slowest_ns);
+  }
+  // A hand-held stick: eight fresh readings per cycle, enough for any cycle; at 150 ms the pump
+  // wakes 53 times a second instead of 1,000.
+  return std::clamp<util::Nanos>(util::seconds_to_ns(cfg.cycle.period_s / 8.0), fastest_ns,
+                                 slowest_ns);
+}
+
 DeviceSet open_devices(const config::Config& cfg) {
   DeviceSet d;
   d.link = take<io::RobotLink>(io::AsioRobotLink::open(cfg.robot), d.errors);
@@ -51,15 +67,8 @@ DeviceSet open_devices(const config::Config& cfg) {
 
   d.sensors = take<io::ToolSensors>(io::IioToolSensors::open(cfg.sensors), d.errors);
 
-  // A hand-held stick is pumped eight times per cycle (at most 1 kHz, at least 50 Hz): fresh
-  // enough for any cycle, and at 150 ms the pump wakes 53 times a second instead of 1,000. A
-  // script keeps the 1 kHz pump: read() waits for the pump to play the cycle's run time, and
-  // the cycle may not wake it (no locks in the cycle).
   io::SdlJoystickOptions joystick = cfg.joystick;
-  if (joystick.source == io::JoystickSource::sdl) {
-    joystick.poll_period_ns = std::clamp<util::Nanos>(util::seconds_to_ns(cfg.cycle.period_s / 8.0),
-                                                      1'000'000, 20'000'000);
-  }
+  joystick.poll_period_ns = joystick_pump_period_ns(cfg);
   io::Opened<io::SdlJoystick> js = io::SdlJoystick::open(joystick);
   if (!js.ok()) {
     d.errors.push_back(js.error());

@@ -49,7 +49,9 @@ int run(const daemon::Options& opt) {
   runtime::TelemetryChannel telemetry(cfg.telemetry.queue_capacity);
   std::unique_ptr<runtime::TelemetryWriter> writer;
   try {
-    writer = std::make_unique<runtime::TelemetryWriter>(telemetry, cfg.telemetry.csv_path);
+    writer = std::make_unique<runtime::TelemetryWriter>(
+        telemetry, cfg.telemetry.csv_path,
+        runtime::TelemetryWriter::idle_sleep_for(cfg.telemetry.queue_capacity, cfg.cycle.period_s));
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return daemon::exit_fatal;

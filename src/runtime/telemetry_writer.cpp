@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -20,8 +21,16 @@ const char* TelemetryWriter::csv_header() {
          "fault";
 }
 
-TelemetryWriter::TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path)
-    : channel_(channel), csv_path_(csv_path) {
+std::chrono::nanoseconds TelemetryWriter::idle_sleep_for(std::size_t queue_capacity,
+                                                         double period_s) {
+  const double quarter_fill_s = static_cast<double>(queue_capacity) * period_s / 4.0;
+  const double s = std::clamp(quarter_fill_s, 0.0005, 0.020);
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
+}
+
+TelemetryWriter::TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path,
+                                 std::chrono::nanoseconds idle_sleep)
+    : channel_(channel), csv_path_(csv_path), idle_sleep_(idle_sleep) {
   if (!csv_path.empty()) {
     csv_ = std::fopen(csv_path.c_str(), "w");
     if (csv_ == nullptr) {
@@ -76,7 +85,7 @@ void TelemetryWriter::run() {
   while (!stop_.load()) {
     if (!drain()) {
       flush();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      std::this_thread::sleep_for(idle_sleep_);
     }
   }
   // Everything queued before stop() is written: the producer has stopped by now.

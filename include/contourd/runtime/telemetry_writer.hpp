@@ -19,7 +19,10 @@ namespace contourd::runtime {
 class TelemetryWriter {
  public:
   /// Opens csv_path (empty: no CSV). Throws std::runtime_error with the path and errno text.
-  TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path);
+  /// idle_sleep: how long the thread sleeps when it finds the channel empty
+  /// (idle_sleep_for gives the daemon's choice).
+  TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path,
+                  std::chrono::nanoseconds idle_sleep = std::chrono::milliseconds(5));
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
@@ -32,6 +35,11 @@ class TelemetryWriter {
   std::uint64_t rows_lost() const { return lost_.load(); }
 
   static constexpr double telemetry_error_report_s = 10.0;
+
+  /// Up to 20 ms (a log line reaches the journal that much later at most; waking every 5 ms cost
+  /// 0.26 % of a core at 150 ms) but at most a quarter of the time the queue takes to fill at
+  /// one record per cycle, so a small queue at a short cycle never overflows while it sleeps.
+  static std::chrono::nanoseconds idle_sleep_for(std::size_t queue_capacity, double period_s);
 
   static const char* csv_header();
 
@@ -46,6 +54,7 @@ class TelemetryWriter {
   TelemetryChannel& channel_;
   std::string csv_path_;
   std::FILE* csv_ = nullptr;
+  std::chrono::nanoseconds idle_sleep_;
   std::uint64_t unflushed_ = 0;  ///< rows in the stdio buffer, not yet known to be on disk
   std::chrono::steady_clock::time_point last_report_{};
   bool reported_ = false;

@@ -1,0 +1,28 @@
+// The writer thread's idle sleep: long enough to cost little, short enough that the queue never
+// fills while it sleeps.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "contourd/runtime/telemetry_writer.hpp"
+
+namespace contourd::runtime {
+namespace {
+
+using std::chrono::microseconds;
+using std::chrono::milliseconds;
+
+TEST(TelemetryWriterIdleSleep, IsTwentyMillisecondsWhenTheQueueHoldsSecondsOfRows) {
+  EXPECT_EQ(TelemetryWriter::idle_sleep_for(4096, 0.150), milliseconds(20));
+  EXPECT_EQ(TelemetryWriter::idle_sleep_for(4096, 0.001), milliseconds(20));
+}
+
+TEST(TelemetryWriterIdleSleep, WakesBeforeASmallQueueIsAQuarterFull) {
+  // 16 records at 1 ms fill in 16 ms: the writer looks every 4 ms.
+  EXPECT_EQ(TelemetryWriter::idle_sleep_for(16, 0.001), milliseconds(4));
+  // Never below half a millisecond, whatever the numbers.
+  EXPECT_EQ(TelemetryWriter::idle_sleep_for(16, 0.0001), microseconds(500));
+}
+
+}  // namespace
+}  // namespace contourd::runtime
