@@ -17,8 +17,8 @@ import traceback
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from bench_lib import (commands, control_cost, machine, report_md, resources, schema,  # noqa: E402
-                       sweep, sync_latency, wakeup)
+from bench_lib import (commands, control_cost, goals, machine, report_md, resources,  # noqa: E402
+                       schema, sweep, sync_latency, wakeup)
 from bench_lib import daemon_rig  # noqa: E402
 from bench_lib.daemon_rig import BenchError  # noqa: E402
 
@@ -110,6 +110,7 @@ def main():
     granted, detail, locked = _scheduling_verdict(daemon_rig.completed_runs)
     report["machine"].update(sched_fifo_granted=granted, sched_fifo_detail=detail,
                              memory_locked=locked, stand_in_sched_fifo=robot_fifo)
+    report["goals"] = goals.judge(report)
     report["commands"] = log.entries
     report["elapsed_s"] = round(time.monotonic() - started, 1)
 

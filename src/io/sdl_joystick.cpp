@@ -22,6 +22,7 @@
 
 #include "contourd/util/latest_value.hpp"
 #include "joystick_script.hpp"
+#include "script_pacer.hpp"
 #include "sdl_virtual_joystick.hpp"
 
 namespace contourd::io {
@@ -177,6 +178,7 @@ struct SdlJoystick::Impl {
   util::LatestValue<Published> published;       // writer: pump; reader: the cycle
   util::LatestValue<SdlJoystickStatus> status;  // writer: pump; reader: one other thread
   std::atomic<util::Nanos> script_time_ns{script_not_started};  // writer: the cycle
+  std::atomic<util::Nanos> script_begun_ns{0};  // writer: the cycle; when it set script_time_ns
   std::mutex mutex;  // guards the members down to `thread`, never taken by latest()/status()
   std::condition_variable wake;  // the pump waits on it between iterations
   std::condition_variable done;  // callers of run_on_sdl_thread and the constructor wait on it
@@ -198,6 +200,8 @@ struct SdlJoystick::Impl {
   SDL_JoystickID device_id = -1;
   std::uint32_t generation = 0;
   SdlJoystickStatus current_status;
+  ScriptPacer pacer{config.poll_period_ns};
+  util::Nanos last_played_ns = script_not_started;  // the script time played last
   bool status_changed = false;
 
   void start() {
@@ -320,12 +324,24 @@ struct SdlJoystick::Impl {
         if (stop_requested) return;
       }
       const auto now = std::chrono::steady_clock::now();
-      if (now >= next) next = std::max(next + period, now);  // no catch-up bursts after a stall
-      iterate();
+      const Played played = iterate();
+      if (script_device) {
+        // steady_clock is CLOCK_MONOTONIC, the clock of util::monotonic_now_ns().
+        next = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(
+            pacer.next_wake_ns(util::monotonic_now_ns(), played.fresh, played.begun_ns)));
+      } else if (now >= next) {
+        next = std::max(next + period, now);  // no catch-up bursts after a stall
+      }
     }
   }
 
-  void iterate() {
+  /// Whether an iteration played a script time not played before, and when the cycle set it.
+  struct Played {
+    bool fresh = false;
+    util::Nanos begun_ns = 0;
+  };
+
+  Played iterate() {
     {
       std::lock_guard lock(mutex);
       batch.swap(queue);
@@ -339,6 +355,10 @@ struct SdlJoystick::Impl {
     }
     const util::Nanos now = clock();
     const util::Nanos script_time = script_time_ns.load(std::memory_order_acquire);
+    Played played;
+    played.begun_ns = script_begun_ns.load(std::memory_order_relaxed);
+    played.fresh = script_time != last_played_ns && script_time != script_not_started;
+    last_played_ns = script_time;
     if (script_device) play_script(script_time);
     SDL_JoystickUpdate();  // moves the virtual devices' values, detects real hot-plug
     handle_device_events();
@@ -351,6 +371,7 @@ struct SdlJoystick::Impl {
       batch.clear();
       done.notify_all();
     }
+    return played;
   }
 
   void play_script(util::Nanos script_time) {
@@ -525,6 +546,7 @@ JoystickState SdlJoystick::latest() { return impl_->published.read().state; }
 
 void SdlJoystick::begin_cycle(util::Nanos run_time_ns) {
   if (impl_->script_device_wanted()) {
+    impl_->script_begun_ns.store(util::monotonic_now_ns(), std::memory_order_relaxed);
     impl_->script_time_ns.store(run_time_ns, std::memory_order_release);
   }
 }

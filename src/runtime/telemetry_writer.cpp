@@ -24,7 +24,7 @@ const char* TelemetryWriter::csv_header() {
 std::chrono::nanoseconds TelemetryWriter::idle_sleep_for(std::size_t queue_capacity,
                                                          double period_s) {
   const double quarter_fill_s = static_cast<double>(queue_capacity) * period_s / 4.0;
-  const double s = std::clamp(quarter_fill_s, 0.0005, 0.020);
+  const double s = std::clamp(quarter_fill_s, 0.0005, 0.100);
   return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
 }
 

@@ -12,9 +12,11 @@ namespace {
 using std::chrono::microseconds;
 using std::chrono::milliseconds;
 
-TEST(TelemetryWriterIdleSleep, IsTwentyMillisecondsWhenTheQueueHoldsSecondsOfRows) {
-  EXPECT_EQ(TelemetryWriter::idle_sleep_for(4096, 0.150), milliseconds(20));
-  EXPECT_EQ(TelemetryWriter::idle_sleep_for(4096, 0.001), milliseconds(20));
+TEST(TelemetryWriterIdleSleep, IsATenthOfASecondWhenTheQueueHoldsSecondsOfRows) {
+  EXPECT_EQ(TelemetryWriter::idle_sleep_for(4096, 0.150), milliseconds(100));
+  EXPECT_EQ(TelemetryWriter::idle_sleep_for(4096, 0.001), milliseconds(100));
+  // 256 records at 1 ms fill in 256 ms: a look every 64 ms.
+  EXPECT_EQ(TelemetryWriter::idle_sleep_for(256, 0.001), milliseconds(64));
 }
 
 TEST(TelemetryWriterIdleSleep, WakesBeforeASmallQueueIsAQuarterFull) {

@@ -30,7 +30,19 @@ def _ours(log, build_dir, workdir, period_s, cycles, k, robot_fifo, pm_qos):
                          f"{', realtime.cpu_dma_latency_us: 0' if pm_qos else ''}")
     late = [row["late_us"] for row in daemon_rig.synced_rows(r["rows"])]
     return late, dict(standin.run_summary(r), late_us=stats.summarize(late),
-                      unsynced_cycles=r["unsynced_in_window"])
+                      unsynced_cycles=r["unsynced_in_window"],
+                      sync_overlaps=sync_overlaps(r["rows"]))
+
+
+def sync_overlaps(rows):
+    """sync_overlap latches among the measured rows: a row showing the fault after one that did
+    not (a latched fault stays in every row until the bench clears it with SIGUSR1)."""
+    count, before = 0, "none"
+    for row in rows:
+        if row["fault"] == "sync_overlap" and before != "sync_overlap":
+            count += 1
+        before = row["fault"]
+    return count
 
 
 def measure(log, build_dir, workdir, quick, robot_fifo):
@@ -56,6 +68,10 @@ def measure(log, build_dir, workdir, quick, robot_fifo):
                              "overflows": c["overflows"],
                              "latency_us": stats.summarize(c["samples"])})
         a, b = stats.summarize(ours), stats.summarize(ref)
+        # The next tick comes period - delay after the delay's end: a wake-up later than that
+        # makes the cycle overlap the next sync. cyclictest's samples beyond it are the kernel's
+        # share of the overlaps.
+        overlap_threshold_us = (period_s - period_s / 4) * 1e6
         entry = {
             "interval_ms": period_s * 1e3,
             "sync_delay_ms": period_s / 4 * 1e3,
@@ -65,6 +81,12 @@ def measure(log, build_dir, workdir, quick, robot_fifo):
             "cyclictest_latency_us": b,
             "ratio_p50": stats.ratio(a["p50"], b["p50"]),
             "ratio_p99": stats.ratio(a["p99"], b["p99"]),
+            "sync_overlap": {
+                "faults": sum(r["sync_overlaps"] for r in runs if "PM QoS" not in r["name"]),
+                "cycles": cycles * rounds,
+                "threshold_us": overlap_threshold_us,
+                "cyclictest_samples_beyond": sum(1 for v in ref if v > overlap_threshold_us),
+                "cyclictest_samples": len(ref)},
             "contourd_runs": runs,
             "cyclictest_runs": ref_runs,
         }

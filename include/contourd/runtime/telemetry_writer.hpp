@@ -36,9 +36,10 @@ class TelemetryWriter {
 
   static constexpr double telemetry_error_report_s = 10.0;
 
-  /// Up to 20 ms (a log line reaches the journal that much later at most; waking every 5 ms cost
-  /// 0.26 % of a core at 150 ms) but at most a quarter of the time the queue takes to fill at
-  /// one record per cycle, so a small queue at a short cycle never overflows while it sleeps.
+  /// Up to 100 ms (a log line reaches the journal that much later at most; each wake-up costs
+  /// tens of µs of CPU, and waking every 5 ms was 0.26 % of a core at 150 ms) but at most a
+  /// quarter of the time the queue takes to fill at one record per cycle, so a small queue at a
+  /// short cycle never overflows while the writer sleeps.
   static std::chrono::nanoseconds idle_sleep_for(std::size_t queue_capacity, double period_s);
 
   static const char* csv_header();

@@ -1,5 +1,6 @@
 contourd_test(test_sdl_joystick
-  test_joystick_script.cpp test_sdl_joystick.cpp test_sdl_joystick_script.cpp
+  test_joystick_script.cpp test_script_pacer.cpp test_sdl_joystick.cpp
+  test_sdl_joystick_script.cpp
   LIBS contourd_io SDL2::SDL2)
 # Its own executable: it replaces the global operator new to count allocations.
 contourd_test(test_sdl_joystick_alloc test_sdl_joystick_alloc.cpp
