@@ -155,10 +155,14 @@ struct SdlJoystick::Impl {
     std::uint64_t id = 0;
   };
 
-  /// What the pump publishes: the state, and for a script the script time it was played at.
+  /// What the pump publishes: the state, and for a script the script time it was played at,
+  /// plus the state at the run time expected next (played through SDL too), so that the cycle
+  /// finds its stick without waiting for the pump when its run time was foreseen.
   struct Published {
     JoystickState state;
     util::Nanos script_time_ns = script_not_started;
+    JoystickState ahead_state;
+    util::Nanos ahead_script_time_ns = script_not_started;
   };
 
   Impl(const SdlJoystickOptions& c, SdlJoystick::Clock clock_fn)
@@ -202,6 +206,7 @@ struct SdlJoystick::Impl {
   SdlJoystickStatus current_status;
   ScriptPacer pacer{config.poll_period_ns};
   util::Nanos last_played_ns = script_not_started;  // the script time played last
+  util::Nanos run_step_ns = 0;  // between the last two fresh script times: the next is foreseen
   bool status_changed = false;
 
   void start() {
@@ -358,11 +363,21 @@ struct SdlJoystick::Impl {
     Played played;
     played.begun_ns = script_begun_ns.load(std::memory_order_relaxed);
     played.fresh = script_time != last_played_ns && script_time != script_not_started;
+    if (played.fresh && last_played_ns != script_not_started && script_time > last_played_ns) {
+      run_step_ns = script_time - last_played_ns;
+    }
     last_played_ns = script_time;
     if (script_device) play_script(script_time);
     SDL_JoystickUpdate();  // moves the virtual devices' values, detects real hot-plug
     handle_device_events();
-    publish(now, script_time);
+    Published p{capture(now), script_time, JoystickState{}, script_not_started};
+    if (script_device && script_time != script_not_started && run_step_ns > 0) {
+      p.ahead_script_time_ns = script_time + run_step_ns;
+      play_script(p.ahead_script_time_ns);
+      SDL_JoystickUpdate();
+      p.ahead_state = capture(now);
+    }
+    publish(p);
     if (!batch.empty()) {
       {
         std::lock_guard lock(mutex);
@@ -488,7 +503,8 @@ struct SdlJoystick::Impl {
     return invert ? -j : j;
   }
 
-  void publish(util::Nanos now, util::Nanos script_time) {
+  /// The device as SDL shows it now.
+  JoystickState capture(util::Nanos now) const {
     JoystickState s;  // disconnected: neutral and released
     s.generation = generation;
     s.t_ns = now;
@@ -499,7 +515,15 @@ struct SdlJoystick::Impl {
       s.reset = SDL_JoystickGetButton(device, config.reset_button) != 0;
       s.connected = true;
     }
-    published.write(Published{s, script_time});
+    return s;
+  }
+
+  void publish(util::Nanos now, util::Nanos script_time) {
+    publish(Published{capture(now), script_time, JoystickState{}, script_not_started});
+  }
+
+  void publish(const Published& p) {
+    published.write(p);
     if (status_changed) {
       status.write(current_status);
       status_changed = false;
@@ -557,9 +581,11 @@ JoystickState SdlJoystick::read(util::Nanos deadline_ns) {
   for (;;) {
     const Impl::Published& p = impl_->published.read();
     const util::Nanos now = util::monotonic_now_ns();
-    if (p.script_time_ns == wanted || now >= deadline_ns) {
+    if (p.script_time_ns == wanted) return p.state;
+    if (p.ahead_script_time_ns == wanted) return p.ahead_state;  // foreseen: no wait
+    if (now >= deadline_ns) {
       JoystickState s = p.state;
-      s.late = p.script_time_ns != wanted;
+      s.late = true;
       return s;
     }
     util::sleep_until_ns(std::min(deadline_ns, now + script_wait_step_ns));

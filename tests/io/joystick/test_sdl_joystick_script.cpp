@@ -71,6 +71,23 @@ TEST(SdlJoystickScript, PlaysTheScriptThroughSdlAtTheRunTime) {
   EXPECT_NEAR(s.jx, 0.5, one_count);
 }
 
+TEST(SdlJoystickScript, TheNextRunTimeIsPlayedAheadSoTheCycleNeedNotWait) {
+  // After two cycles 0.25 s apart the pump has also played 0.75 s (through SDL): a cycle at 0.75
+  // s finds its stick at once, even with its deadline already passed.
+  JoystickRig rig(script_config());
+  at(rig.js, 0.25);
+  at(rig.js, 0.5);
+  rig.js.begin_cycle(util::seconds_to_ns(0.75));
+  const JoystickState s = rig.js.read(util::monotonic_now_ns() - 1);
+  EXPECT_FALSE(s.late);
+  EXPECT_NEAR(s.jx, 0.75, one_count);
+  EXPECT_NEAR(s.jy, -0.75, one_count);
+  // A run time that was not foreseen is still played, after the pump's next look.
+  const JoystickState jump = at(rig.js, 1.5);
+  EXPECT_FALSE(jump.late);
+  EXPECT_NEAR(jump.jx, 0.25, one_count);
+}
+
 TEST(SdlJoystickScript, NeutralAndReleasedBeforeTheFirstCycle) {
   JoystickRig rig(script_config());
   rig.step();
