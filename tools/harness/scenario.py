@@ -55,8 +55,13 @@ def test_signal(config_lines):
     return axis, frequency
 
 
-def daemon_config(scenario, base_path, port, sysfs_root, csv_path):
-    """The text of the daemon config for this run: the scenario's config with its choices."""
+def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None):
+    """The text of the daemon config for this run: the scenario's config with its choices. With
+    the lockstep clock the daemon reads its sensors as soon as the sync comes (cycle.sync_delay_s
+    0, when the config has the key): the cell holds each status frame back until its sensor files
+    hold the joints at lockstep.sensor_read_s of simulated time, so the sensing delay is already
+    the cell's, and a wall-clock sleep on top of it would only slow the run, not move the reading
+    in simulated time."""
     try:
         with open(base_path, encoding="utf-8") as f:
             lines = f.read().split("\n")
@@ -81,6 +86,8 @@ def daemon_config(scenario, base_path, port, sysfs_root, csv_path):
         # Programmed: the speed itself; joystick modes: the speed at full deflection.
         put("motion.v_max_mm_s", f"{speed:g}")
         put("motion.programmed.speed_mm_s", f"{speed:g}")
+    if clock == "lockstep" and yaml_text.get_value(lines, "cycle.sync_delay_s") is not None:
+        put("cycle.sync_delay_s", "0")
     put("joystick.source", "script")
     if op["type"] == "programmed":
         put("motion.programmed.direction_deg", f"{op['direction_deg']:g}")
@@ -149,7 +156,7 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
             raise Failure(f"contour-cell did not start:\n{processes.tail(cell_log)}")
         config_path = os.path.join(out, "contourd.yaml")
         with open(config_path, "w", encoding="utf-8") as f:
-            f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv))
+            f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv, clock))
         check = subprocess.run([daemon_bin, "--check-config", config_path],
                                capture_output=True, text=True)
         if check.returncode != 0:
