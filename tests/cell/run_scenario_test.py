@@ -30,8 +30,8 @@ def check(ok, what):
 
 with tempfile.TemporaryDirectory() as out:
     scenario = os.path.join(source, "tests/cell/data/runner-smoke.yaml")
-    # The interpreter running this test runs the script (CMake's python3, not Debian's).
-    r = subprocess.run([sys.executable, *scenarios.command(scenario, out)], env=env,
+    # command() runs the script on the interpreter running this test (CMake's python3).
+    r = subprocess.run(scenarios.command(scenario, out), env=env,
                        capture_output=True, text=True, timeout=120)
     check(r.returncode == 0, f"exit status {r.returncode}: {r.stderr}")
     for name in ("run.csv", "truth.csv", "summary.json", "contourd.yaml", "graph2-sensors.png",
@@ -77,7 +77,7 @@ with tempfile.TemporaryDirectory() as out:
     planned = os.path.join(out, "far-end.yaml")
     with open(planned, "w", encoding="utf-8") as f:
         f.write(text + "planned_end: far_end\n")
-    r = subprocess.run([sys.executable, *scenarios.command(planned, os.path.join(out, "run"))],
+    r = subprocess.run(scenarios.command(planned, os.path.join(out, "run")),
                        env=env, capture_output=True, text=True, timeout=120)
     check(r.returncode == 3, f"run-scenario on a run cut short: exit {r.returncode}: {r.stderr}")
     check("did not complete" in r.stderr and "duration" in r.stderr,
@@ -107,8 +107,8 @@ with tempfile.TemporaryDirectory() as out:
                        capture_output=True, text=True, timeout=60)
     check(r.returncode == 2, f"contour-cell with a broken module: exit {r.returncode}")
     check(where in r.stderr, f"contour-cell does not say {where}...: {r.stderr!r}")
-    r = subprocess.run([sys.executable, *scenarios.command(scenario, os.path.join(out, "run"),
-                                                           robot_program=broken)],
+    r = subprocess.run(scenarios.command(scenario, os.path.join(out, "run"),
+                                         robot_program=broken),
                        env=env, capture_output=True, text=True, timeout=120)
     check(r.returncode == 2, f"run-scenario with a broken module: exit {r.returncode}")
     check(where in r.stderr, f"run-scenario does not print {where}...: {r.stderr!r}")

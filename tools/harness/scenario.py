@@ -5,6 +5,7 @@ the run summarized and plotted."""
 import json
 import os
 import subprocess
+import sys
 
 from . import paths, plots, processes, results, summary, yaml_text
 from .errors import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INCOMPLETE, Failure
@@ -99,8 +100,11 @@ def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None):
 
 
 def command(scenario_path, out, build=None, clock=None, robot_program=None):
-    """The tools/run-scenario command line for a run (for a caller that runs it as a program)."""
-    argv = [paths.RUN_SCENARIO, scenario_path, "--out", out]
+    """The tools/run-scenario command line for a run (for a caller that runs it as a program),
+    on the caller's own interpreter: the script's `#!/usr/bin/env python3` would take whichever
+    python3 comes first on PATH, and a version manager's shim there (pyenv's) costs a third of a
+    second per run, as much as a short lockstep run itself."""
+    argv = [sys.executable, paths.RUN_SCENARIO, scenario_path, "--out", out]
     if build is not None:
         argv += ["--build", build]
     if clock is not None:
