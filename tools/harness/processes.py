@@ -66,11 +66,20 @@ def tail(path, n=15):
         return ""
 
 
-def stop(proc, sig=signal.SIGTERM, timeout_s=10.0):
-    """`sig` (SIGTERM unless told) to a process still running, then SIGKILL if it has not ended
-    within `timeout_s`; returns its exit status (negative: the signal that ended it)."""
+def tell(proc, sig=signal.SIGTERM):
+    """`sig` to a process still running, without waiting for it: stop(..., signalled=True) waits
+    later, and the caller works meanwhile."""
     if proc.poll() is None:
         proc.send_signal(sig)
+
+
+def stop(proc, sig=signal.SIGTERM, timeout_s=10.0, signalled=False):
+    """`sig` (SIGTERM unless told) to a process still running, unless it was `signalled` already
+    (tell()), then SIGKILL if it has not ended within `timeout_s`; returns its exit status
+    (negative: the signal that ended it)."""
+    if proc.poll() is None:
+        if not signalled:
+            proc.send_signal(sig)
         try:
             proc.wait(timeout_s)
         except subprocess.TimeoutExpired:

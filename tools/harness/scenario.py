@@ -150,6 +150,8 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
                             (["--robot-program", robot_program] if robot_program else [])),
         cell_log)
     daemon = None
+    daemon_told = False
+    plotting = None
     try:
         port = processes.cell_port(cell_log, cell, 60)
         if port is None:
@@ -173,9 +175,37 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
             cell_status = cell.wait(limit)
         except subprocess.TimeoutExpired:
             raise Failure(f"the run did not end within {limit:g} s:\n{processes.tail(cell_log)}")
+        # The run is over. The daemon takes about 0.1 s to stop (its signal thread looks at its
+        # flag every 100 ms): it is told now, and the cell's graphs, which need only truth.csv
+        # (whole once the cell has exited), are drawn meanwhile.
+        processes.tell(daemon)
+        daemon_told = True
+        if cell_status == 0:
+            plotting = plots.Plotting(out)
     finally:
-        daemon_status = processes.stop(daemon) if daemon is not None else None
+        daemon_status = (processes.stop(daemon, signalled=daemon_told)
+                         if daemon is not None else None)
         processes.stop(cell)
+    try:
+        s = _results(scenario, clock, test_axis, test_frequency, out, cell_status, daemon_status,
+                     plotting)
+    except BaseException:
+        if plotting is not None:
+            plotting.abandon()
+        raise
+    if not s["completed"]:
+        raise Incomplete(s)
+    return s
+
+
+def _results(scenario, clock, test_axis, test_frequency, out, cell_status, daemon_status,
+             plotting):
+    """The run's files read, summary.json written, the graphs finished; returns the summary."""
+    cell_log = os.path.join(out, "cell.log")
+    daemon_log = os.path.join(out, "contourd.log")
+    run_csv = os.path.join(out, results.RUN_CSV)
+    truth_csv = os.path.join(out, results.TRUTH_CSV)
+    result_json = os.path.join(out, results.RESULT_JSON)
     if cell_status != 0:
         raise Failure(f"contour-cell failed (exit {cell_status}):\n{processes.tail(cell_log)}")
     if daemon_status not in (0, None):
@@ -194,7 +224,5 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
     s = summary.summarize(scenario, run_rows, truth_rows, verdict, test_axis, test_frequency,
                           clock)
     results.write_summary(os.path.join(out, results.SUMMARY_JSON), s)
-    plots.plots(out, run_rows, truth_rows, test_axis)
-    if not s["completed"]:
-        raise Incomplete(s)
+    plotting.finish(run_rows, truth_rows, test_axis)
     return s
