@@ -5,6 +5,7 @@ the run summarized and plotted."""
 import json
 import os
 import subprocess
+import sys
 
 from . import paths, plots, processes, results, summary, yaml_text
 from .errors import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INCOMPLETE, Failure
@@ -55,8 +56,13 @@ def test_signal(config_lines):
     return axis, frequency
 
 
-def daemon_config(scenario, base_path, port, sysfs_root, csv_path):
-    """The text of the daemon config for this run: the scenario's config with its choices."""
+def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None):
+    """The text of the daemon config for this run: the scenario's config with its choices. With
+    the lockstep clock the daemon reads its sensors as soon as the sync comes (cycle.sync_delay_s
+    0, when the config has the key): the cell holds each status frame back until its sensor files
+    hold the joints at lockstep.sensor_read_s of simulated time, so the sensing delay is already
+    the cell's, and a wall-clock sleep on top of it would only slow the run, not move the reading
+    in simulated time."""
     try:
         with open(base_path, encoding="utf-8") as f:
             lines = f.read().split("\n")
@@ -81,6 +87,8 @@ def daemon_config(scenario, base_path, port, sysfs_root, csv_path):
         # Programmed: the speed itself; joystick modes: the speed at full deflection.
         put("motion.v_max_mm_s", f"{speed:g}")
         put("motion.programmed.speed_mm_s", f"{speed:g}")
+    if clock == "lockstep" and yaml_text.get_value(lines, "cycle.sync_delay_s") is not None:
+        put("cycle.sync_delay_s", "0")
     put("joystick.source", "script")
     if op["type"] == "programmed":
         put("motion.programmed.direction_deg", f"{op['direction_deg']:g}")
@@ -92,8 +100,11 @@ def daemon_config(scenario, base_path, port, sysfs_root, csv_path):
 
 
 def command(scenario_path, out, build=None, clock=None, robot_program=None):
-    """The tools/run-scenario command line for a run (for a caller that runs it as a program)."""
-    argv = [paths.RUN_SCENARIO, scenario_path, "--out", out]
+    """The tools/run-scenario command line for a run (for a caller that runs it as a program),
+    on the caller's own interpreter: the script's `#!/usr/bin/env python3` would take whichever
+    python3 comes first on PATH, and a version manager's shim there (pyenv's) costs a third of a
+    second per run, as much as a short lockstep run itself."""
+    argv = [sys.executable, paths.RUN_SCENARIO, scenario_path, "--out", out]
     if build is not None:
         argv += ["--build", build]
     if clock is not None:
@@ -139,6 +150,8 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
                             (["--robot-program", robot_program] if robot_program else [])),
         cell_log)
     daemon = None
+    daemon_told = False
+    plotting = None
     try:
         port = processes.cell_port(cell_log, cell, 60)
         if port is None:
@@ -149,7 +162,7 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
             raise Failure(f"contour-cell did not start:\n{processes.tail(cell_log)}")
         config_path = os.path.join(out, "contourd.yaml")
         with open(config_path, "w", encoding="utf-8") as f:
-            f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv))
+            f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv, clock))
         check = subprocess.run([daemon_bin, "--check-config", config_path],
                                capture_output=True, text=True)
         if check.returncode != 0:
@@ -162,9 +175,37 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
             cell_status = cell.wait(limit)
         except subprocess.TimeoutExpired:
             raise Failure(f"the run did not end within {limit:g} s:\n{processes.tail(cell_log)}")
+        # The run is over. The daemon takes about 0.1 s to stop (its signal thread looks at its
+        # flag every 100 ms): it is told now, and the cell's graphs, which need only truth.csv
+        # (whole once the cell has exited), are drawn meanwhile.
+        processes.tell(daemon)
+        daemon_told = True
+        if cell_status == 0:
+            plotting = plots.Plotting(out)
     finally:
-        daemon_status = processes.stop(daemon) if daemon is not None else None
+        daemon_status = (processes.stop(daemon, signalled=daemon_told)
+                         if daemon is not None else None)
         processes.stop(cell)
+    try:
+        s = _results(scenario, clock, test_axis, test_frequency, out, cell_status, daemon_status,
+                     plotting)
+    except BaseException:
+        if plotting is not None:
+            plotting.abandon()
+        raise
+    if not s["completed"]:
+        raise Incomplete(s)
+    return s
+
+
+def _results(scenario, clock, test_axis, test_frequency, out, cell_status, daemon_status,
+             plotting):
+    """The run's files read, summary.json written, the graphs finished; returns the summary."""
+    cell_log = os.path.join(out, "cell.log")
+    daemon_log = os.path.join(out, "contourd.log")
+    run_csv = os.path.join(out, results.RUN_CSV)
+    truth_csv = os.path.join(out, results.TRUTH_CSV)
+    result_json = os.path.join(out, results.RESULT_JSON)
     if cell_status != 0:
         raise Failure(f"contour-cell failed (exit {cell_status}):\n{processes.tail(cell_log)}")
     if daemon_status not in (0, None):
@@ -183,7 +224,5 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
     s = summary.summarize(scenario, run_rows, truth_rows, verdict, test_axis, test_frequency,
                           clock)
     results.write_summary(os.path.join(out, results.SUMMARY_JSON), s)
-    plots.plots(out, run_rows, truth_rows, test_axis)
-    if not s["completed"]:
-        raise Incomplete(s)
+    plotting.finish(run_rows, truth_rows, test_axis)
     return s
