@@ -12,6 +12,10 @@
 namespace contourd::daemon {
 namespace {
 
+// Sent by the destructor to the signal thread itself, so that it stops at once instead of at its
+// next tick (a stop used to wait up to 100 ms for it).
+int wake_signal() { return SIGRTMIN; }
+
 sigset_t handled_signals() {
   sigset_t set;
   sigemptyset(&set);
@@ -19,6 +23,7 @@ sigset_t handled_signals() {
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGHUP);
   sigaddset(&set, SIGUSR1);
+  sigaddset(&set, wake_signal());
   return set;
 }
 
@@ -39,13 +44,14 @@ SignalThread::SignalThread(std::string config_path, const config::Config& runnin
 
 SignalThread::~SignalThread() {
   quit_.store(true);
+  pthread_kill(thread_.native_handle(), wake_signal());  // blocked there: pending until waited
   thread_.join();
 }
 
 void SignalThread::run() {
   pthread_setname_np(pthread_self(), "contourd-sig");
   const sigset_t set = handled_signals();
-  const timespec tick{0, 100'000'000};
+  const timespec tick{1, 0};  // a safety net only: the destructor wakes the thread
   while (!quit_.load()) {
     const int sig = sigtimedwait(&set, nullptr, &tick);
     if (sig == SIGINT || sig == SIGTERM) {
