@@ -1,5 +1,7 @@
 // contour-cell: the virtual cell (robot controller, compliant tool, surface, sensors) that the
 // unchanged contourd daemon drives through its real socket and sysfs paths. See README.md here.
+#include <sys/resource.h>
+
 #include <cstdio>
 #include <string>
 
@@ -163,6 +165,17 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, ", %llu late steps", static_cast<unsigned long long>(result.late_steps));
   }
   std::fprintf(stderr, "\n");
+  // Where the run's time went, for the bench (tools/bench_lib/sweep.py reads this line).
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  std::fprintf(stderr,
+               "contour-cell: time: CPU %.3f s user, %.3f s system (all threads); MuJoCo step "
+               "%.3f s wall in %llu steps\n",
+               seconds(usage.ru_utime), seconds(usage.ru_stime), cell.physics().step_wall_s(),
+               cell.physics().steps_taken());
   if (!o.result.empty()) {
     const RunResult verdict{result.reason, setup.planned_end, cell.far_edge(), cell.t_s(),
                             cell.run_truth()};

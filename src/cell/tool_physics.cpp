@@ -1,5 +1,7 @@
 #include "tool_physics.hpp"
 
+#include <ctime>
+
 #include <mujoco/mujoco.h>
 
 #include <cstring>
@@ -71,7 +73,14 @@ ToolPhysics::~ToolPhysics() {
 
 void ToolPhysics::step(const Pose& flange) {
   set_flange(flange);
+  timespec before{};
+  timespec after{};
+  clock_gettime(CLOCK_MONOTONIC, &before);  // the vDSO: no system call per step
   mj_step(m_, d_);
+  clock_gettime(CLOCK_MONOTONIC, &after);
+  step_wall_s_ += static_cast<double>(after.tv_sec - before.tv_sec) +
+                  static_cast<double>(after.tv_nsec - before.tv_nsec) * 1e-9;
+  ++steps_taken_;
 }
 
 void ToolPhysics::set_flange(const Pose& flange) {

@@ -53,11 +53,17 @@ class ToolPhysics {
   Pose flange_pose() const;
   double time_s() const;
   double timestep_s() const;
+  /// Wall time spent inside MuJoCo's step so far, s, and how many steps: where a lockstep run's
+  /// time goes (contour-cell prints it at the end).
+  double step_wall_s() const { return step_wall_s_; }
+  unsigned long long steps_taken() const { return steps_taken_; }
   /// The model's MJCF text (for debugging and the README).
   const std::string& mjcf() const { return mjcf_; }
 
  private:
   ToolPhysics() = default;
+  double step_wall_s_ = 0.0;
+  unsigned long long steps_taken_ = 0;
   Pose body_pose(int body) const;
   void set_flange(const Pose& flange);
 

@@ -4,6 +4,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <sys/resource.h>
+
 #include <cstdio>
 #include <exception>
 
@@ -78,6 +80,13 @@ int run(const daemon::Options& opt) {
       "{} faults, {} telemetry rows ({} dropped, {} lost writing the CSV)",
       stats.cycles, stats.commands_sent, stats.overruns, stats.sync_timeouts, stats.faults,
       writer->rows_written(), telemetry.dropped_records(), writer->rows_lost());
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  spdlog::info("CPU time: {:.3f} s user, {:.3f} s system (all threads, start-up included)",
+               seconds(usage.ru_utime), seconds(usage.ru_stime));
   return daemon::exit_ok;
 }
 

@@ -32,6 +32,11 @@ std::string errno_text(int err) { return std::strerror(err); }
 // and data of shared objects outside cycle_libraries. Mappings made later (none in the cycle)
 // are locked as they are touched.
 int lock_memory_for_the_cycle() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // A sanitizer's shadow memory is terabytes of reserved anonymous mappings: populating them
+  // would exhaust the machine. Sanitizer builds run unlocked.
+  return EOPNOTSUPP;
+#else
   if (mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) != 0) return errno;
   std::FILE* maps = std::fopen("/proc/self/maps", "re");
   if (maps == nullptr) return errno;
@@ -55,6 +60,7 @@ int lock_memory_for_the_cycle() {
   }
   std::fclose(maps);
   return err;
+#endif
 }
 
 // The open PM QoS request: the kernel honours it while this descriptor stays open.

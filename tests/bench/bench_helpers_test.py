@@ -10,7 +10,7 @@ import unittest
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from bench_lib import alloc_count, daemon_rig, stats  # noqa: E402
+from bench_lib import alloc_count, daemon_rig, goals, stats, sweep, wakeup  # noqa: E402
 
 
 class StatsTest(unittest.TestCase):
@@ -104,6 +104,72 @@ class DaemonLogTest(unittest.TestCase):
                          {"recvfrom": {"calls": 2000, "errors": 1000},
                           "sendto": {"calls": 500, "errors": 0}})
 
+
+class SyncOverlapTest(unittest.TestCase):
+    def test_a_latch_counts_once_however_many_rows_it_stays(self):
+        faults = ["none", "sync_overlap", "sync_overlap", "none", "sync_overlap", "link_down",
+                  "sync_overlap"]
+        self.assertEqual(wakeup.sync_overlaps([{"fault": f} for f in faults]), 3)
+
+
+class TimeSplitTest(unittest.TestCase):
+    def test_read_from_the_cell_and_daemon_end_lines(self):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "cell.log"), "w") as f:
+                f.write("contour-cell: far end at t=9.000 s: ...\n"
+                        "contour-cell: time: CPU 1.250 s user, 0.250 s system (all threads); "
+                        "MuJoCo step 1.100 s wall in 30000 steps\n")
+            with open(os.path.join(d, "contourd.log"), "w") as f:
+                f.write("2026-01-01 00:00:02.000 info CPU time: 0.100 s user, 0.050 s system "
+                        "(all threads, start-up included)\n")
+            split = sweep.time_split(d, 2.0)
+        self.assertEqual(split["cell CPU"], "1.50 s, of which MuJoCo's mj_step 1.10 s "
+                                            "(30000 steps)")
+        self.assertEqual(split["daemon CPU"], "0.15 s")
+        self.assertEqual(split["the rest (start-up, stop, plots, hand-overs)"], "0.35 s")
+
+    def test_missing_lines_give_no_split(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.assertEqual(sweep.time_split(d, 2.0), {})
+
+
+class GoalsTest(unittest.TestCase):
+    def report(self):
+        late = {"n": 10, "min": 1, "p50": 20, "p99": 90, "max": 300}
+        return {
+            "wakeup": {"status": "ok", "intervals": [
+                {"interval_ms": 1.0, "ratio_p99": 1.1, "contourd_late_us": late,
+                 "cyclictest_latency_us": late,
+                 "sync_overlap": {"faults": 2, "cycles": 20000, "threshold_us": 750.0,
+                                  "cyclictest_samples_beyond": 3, "cyclictest_samples": 20000}},
+                {"interval_ms": 4.0, "ratio_p99": 1.5, "contourd_late_us": late,
+                 "cyclictest_latency_us": dict(late, p99=60)}]},
+            "sync_to_command": {"status": "ok", "period_ms": 4.0, "sources": {"robot": {
+                "sync_to_send_us": dict(late, p99=80),
+                "stages_us": {k: late for k in ("late_us", "read_us", "compute_us",
+                                                "send_us")}}}},
+            "profile": {"status": "ok", "syscalls_per_cycle": 7.1,
+                        "by_syscall_per_cycle": {"pread64": {"calls": 3.0, "failed": 0}}},
+            "resources": {"status": "ok", "usage": [
+                {"period_ms": 150.0, "peak_rss_kib": 20000, "cpu_percent": 0.6,
+                 "threads_cpu_us_per_cycle": []},
+                {"period_ms": 4.0, "peak_rss_kib": 26000, "cpu_percent": 5.0,
+                 "threads_cpu_us_per_cycle": []}]},
+            "speed_sweep": {"status": "ok", "wall_time": [
+                {"preset": "paper", "status": "ok", "faster_than_real_time": 21.0},
+                {"preset": "fast", "status": "failed", "reason": "run-scenario exit 1"}]},
+        }
+
+    def test_each_goal_judged_on_the_run(self):
+        rows = goals.judge(self.report())
+        # sync-to-command 80 µs, wake-up ratio 1.5 at 4 ms, 2 overlaps, 7.1 system calls, 0.6 %
+        # CPU, RSS the larger run's 25.4 MiB, paper 21x, fast not measured.
+        self.assertEqual([g["met"] for g in rows], [True, False, False, True, False, False,
+                                                     True, None])
+        self.assertIn("run-scenario exit 1", rows[7]["reason"])
+        self.assertIn("cyclictest alone", rows[2]["reason"])
+        self.assertIn("4 ms: contourd p99 90 µs against cyclictest p99 60 µs", rows[1]["reason"])
+        self.assertEqual(rows[0]["reason"], "")
 
 if __name__ == "__main__":
     unittest.main()

@@ -191,7 +191,13 @@ TEST_F(FaultInjection, LinkDroppedMidRun) {
       Fault::link_down, [] { std::this_thread::sleep_for(2ms); }, false);
   // It reconnects by itself, but motion stays disabled until the operator resets.
   // Cycles keep running (without a robot they end on the sync timeout) and drive the link.
-  for (int i = 0; i < 100 && link_->state() != io::LinkState::connected; ++i) pulse_cycle();
+  // Bounded by time, not by a number of cycles: on a busy machine the server thread accepts late.
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while ((link_->state() != io::LinkState::connected || robot_.connections() < 2) &&
+         std::chrono::steady_clock::now() < deadline) {
+    pulse_cycle();
+    std::this_thread::sleep_for(1ms);
+  }
   ASSERT_EQ(robot_.connections(), 2u);
   for (int i = 0; i < 5; ++i) EXPECT_FALSE(pulse_cycle().motion);
   inputs_.reset_request.store(true);

@@ -249,10 +249,13 @@ def _sweep(p):
                         "mean speed mm/s", "distance mm", "faults", "how the run ended"),
                        rows) + "\n\n"
     wrows = [(w["preset"], w.get("simulated_s", ""), w.get("wall_s", ""),
-              w.get("faster_than_real_time", ""), w.get("reason", w.get("end", "")))
+              w.get("faster_than_real_time", ""), w.get("reason", w.get("end", "")),
+              "; ".join(f"{k} {v}" for k, v in w.get("split", {}).items()))
              for w in p["wall_time"]]
     text += _table(("lockstep scenario (TCP still, 30 s)", "simulated s", "wall s",
-                    "× real time", "how the run ended"), wrows)
+                    "× real time", "how the run ended",
+                    "where the time went (the cell's and the daemon's own end-of-run lines)"),
+                   wrows)
     return text
 
 

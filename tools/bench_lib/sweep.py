@@ -3,6 +3,7 @@ tools/run-scenario (issue 5's interface: `tools/run-scenario SCENARIO.yaml --out
 DIR/summary.json), and the wall time of a 30 s lockstep scenario."""
 import math
 import os
+import re
 import time
 
 from harness import results, scenario, yaml_text
@@ -109,7 +110,35 @@ def _wall_time(log, repo, build_dir, workdir, preset):
     simulated = float(summary.get("duration_s", WALL_TIME_SCENARIO_S))
     return {"preset": preset, "status": "ok", "simulated_s": simulated,
             "wall_s": round(wall_s, 2), "faster_than_real_time": round(simulated / wall_s, 2),
-            "end": summary.get("end", "")}
+            "end": summary.get("end", ""),
+            "split": time_split(os.path.join(d, "out"), wall_s)}
+
+
+CELL_TIME = re.compile(r"contour-cell: time: CPU ([\d.]+) s user, ([\d.]+) s system .*MuJoCo "
+                       r"step ([\d.]+) s wall in (\d+) steps")
+DAEMON_TIME = re.compile(r"CPU time: ([\d.]+) s user, ([\d.]+) s system")
+
+
+def time_split(out_dir, wall_s):
+    """Where a run's wall time went, from the lines contour-cell and contourd print at their end
+    (cell.log, contourd.log in the run's directory); {} when they are not there."""
+    def find(name, pattern):
+        path = os.path.join(out_dir, name)
+        if not os.path.exists(path):
+            return None
+        m = pattern.search(open(path, errors="replace").read())
+        return m.groups() if m else None
+    cell, daemon = find("cell.log", CELL_TIME), find("contourd.log", DAEMON_TIME)
+    if cell is None or daemon is None:
+        return {}
+    cell_cpu = float(cell[0]) + float(cell[1])
+    daemon_cpu = float(daemon[0]) + float(daemon[1])
+    return {"wall": f"{wall_s:.2f} s",
+            "cell CPU": f"{cell_cpu:.2f} s, of which MuJoCo's mj_step {float(cell[2]):.2f} s "
+                        f"({cell[3]} steps)",
+            "daemon CPU": f"{daemon_cpu:.2f} s",
+            "the rest (start-up, stop, plots, hand-overs)":
+                f"{max(0.0, wall_s - cell_cpu - daemon_cpu):.2f} s"}
 
 
 def measure(log, repo, build_dir, workdir, quick):
