@@ -61,9 +61,21 @@ def _wakeup_ratio(r):
     reason = "; ".join(
         f"{i['interval_ms']:g} ms: contourd p99 {i['contourd_late_us']['p99']} µs against "
         f"cyclictest p99 {i['cyclictest_latency_us']['p99']} µs, maxima "
-        f"{i['contourd_late_us']['max']} / {i['cyclictest_latency_us']['max']} µs"
-        for i in ones if i["ratio_p99"] > 1.2)
+        f"{i['contourd_late_us']['max']} / {i['cyclictest_latency_us']['max']} µs" +
+        _round_spread(i) for i in ones if i["ratio_p99"] > 1.2)
     return _row(measure, goal, measured, met, reason)
+
+
+def _round_spread(i):
+    """How far the p99 of each program moved between the rounds of this one run: the noise a
+    ratio of the two is read against."""
+    ours = [run["late_us"]["p99"] for run in i.get("contourd_runs", [])
+            if "PM QoS" not in run.get("name", "")]
+    ref = [run["latency_us"]["p99"] for run in i.get("cyclictest_runs", [])]
+    if len(ours) < 2 or len(ref) < 2:
+        return ""
+    return (f"; between the rounds of this run cyclictest's own p99 ranged "
+            f"{min(ref)} to {max(ref)} µs and contourd's {min(ours)} to {max(ours)} µs")
 
 
 def _sync_overlap(r):
