@@ -4,7 +4,9 @@
 // the GPIO-like FakeSync driven edge by edge, and a FakeJoystick.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "contourd/io/asio_robot_link.hpp"
@@ -75,9 +77,20 @@ class CycleRig : public ::testing::Test {
     return last;
   }
 
+  /// Running, and the fake robot has accepted this link's connection and answered it: the
+  /// kernel completes a connect before the server thread accepts it, and on a busy machine the
+  /// cycle can reach `running` first (a fault injected then would miss the link).
   void reach_running() {
-    for (int i = 0; i < 50 && cycle_->state() != State::running; ++i) pulse_cycle();
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while ((cycle_->state() != State::running || link_->stats().status_frames == 0) &&
+           std::chrono::steady_clock::now() < deadline) {
+      pulse_cycle();
+      if (cycle_->state() == State::running && link_->stats().status_frames == 0) {
+        std::this_thread::sleep_for(1ms);
+      }
+    }
     ASSERT_EQ(cycle_->state(), State::running);
+    ASSERT_GT(link_->stats().status_frames, 0u) << "the fake robot never answered this link";
   }
 
   std::vector<std::string> logs() {
