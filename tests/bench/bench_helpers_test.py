@@ -10,7 +10,7 @@ import unittest
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from bench_lib import alloc_count, daemon_rig, goals, stats, sweep, wakeup  # noqa: E402
+from bench_lib import alloc_count, daemon_rig, goals, stats, sweep, wake_trace, wakeup  # noqa: E402
 
 
 class StatsTest(unittest.TestCase):
@@ -112,6 +112,85 @@ class SyncOverlapTest(unittest.TestCase):
         self.assertEqual(wakeup.sync_overlaps([{"fault": f} for f in faults]), 3)
 
 
+def _start(comm_pid, cpu, t, timer, expires, function="hrtimer_wakeup"):
+    return (f"  {comm_pid:>16}  [{cpu:03d}] d..1.  {t}: hrtimer_start: hrtimer={timer} "
+            f"function={function} expires={expires} softexpires={expires} mode=ABS was_armed=0")
+
+
+def _fire(comm_pid, cpu, t, timer, now):
+    return (f"  {comm_pid:>16}  [{cpu:03d}] d.h1.  {t}: hrtimer_expire_entry: hrtimer={timer} "
+            f"function=hrtimer_wakeup now={now}")
+
+
+def _switch(comm_pid, cpu, t, prev, prev_pid, next_pid):
+    return (f"  {comm_pid:>16}  [{cpu:03d}] d..2.  {t}: sched_switch: prev_comm={prev} "
+            f"prev_pid={prev_pid} prev_prio=120 prev_state=R+ ==> next_comm=contourd "
+            f"next_pid={next_pid} next_prio=19")
+
+
+# A cycle thread (pid 500) at a 1 ms tick with a 250 µs sync delay, as this kernel prints it.
+TRACE = "\n".join([
+    "# tracer: nop",
+    "#           TASK-PID     CPU#  |||||  TIMESTAMP  FUNCTION",
+    # tick sleep for 100.001000: interrupt 40 µs late, thread running 12 µs after it
+    _start("contourd-500", 1, "100.000100", "aaaa", 100001000000),
+    _start("kworker/0:1-20", 0, "100.000200", "bbbb", 100001000000),  # another thread's sleep
+    _fire("<idle>-0", 1, "100.001040", "aaaa", 100001040500),
+    _fire("<idle>-0", 0, "100.001041", "bbbb", 100001041000),
+    _switch("<idle>-0", 1, "100.001052", "swapper/1", 0, 500),
+    # delay sleep for 100.001250: interrupt 250 µs late, running 30 µs after it; a comm with a
+    # space and a dash, a timer that is no sleep of this thread's
+    _start("contourd-500", 1, "100.001060", "aaaa", 100001250000),
+    _start("contourd-500", 1, "100.001061", "cccc", 100001700000, "tick_nohz_handler"),
+    _fire("my app-thread-7", 0, "100.001500", "aaaa", 100001500999),
+    _switch("my app-thread-7", 0, "100.001530", "my app-thread", 7, 500),
+    # tick sleep for 100.002000, woken early by a signal (no expiry) and begun again: the
+    # interrupt on time (3 µs), the scheduler 897 µs late
+    _start("contourd-500", 1, "100.001700", "aaaa", 100002000000),
+    _switch("<idle>-0", 1, "100.001800", "swapper/1", 0, 500),
+    _start("contourd-500", 1, "100.001801", "aaaa", 100002000000),
+    _fire("<idle>-0", 1, "100.002003", "aaaa", 100002003000),
+    _switch("busy-9", 1, "100.002900", "busy", 9, 500),
+    # delay sleep for 100.002250 begun at 100.002910, 660 µs after its expiry: the interrupt
+    # 5 µs after the start, the thread 2 µs after that
+    _start("contourd-500", 1, "100.002910", "aaaa", 100002250000),
+    _fire("<idle>-0", 1, "100.002915", "aaaa", 100002915400),
+    _switch("<idle>-0", 1, "100.002917", "swapper/1", 0, 500),
+])
+
+
+class WakeTraceTest(unittest.TestCase):
+    def test_each_wake_up_split_into_interrupt_and_scheduler(self):
+        wakes = wake_trace.wakeups(wake_trace.parse(TRACE), 500)
+        self.assertEqual([(w["started_late_us"], w["fire_late_us"], w["fire_to_run_us"])
+                          for w in wakes], [(0, 40, 12), (0, 250, 30), (0, 3, 897), (660, 5, 2)])
+        self.assertEqual(wakes[1]["expires_ns"], 100001250000)
+
+    def test_only_the_sync_delay_sleeps(self):
+        wakes = wake_trace.wakeups(wake_trace.parse(TRACE), 500, delay_ns=250000)
+        self.assertEqual([w["expires_ns"] for w in wakes], [100001250000, 100002250000])
+
+    def test_another_threads_wake_ups(self):
+        self.assertEqual(wake_trace.wakeups(wake_trace.parse(TRACE), 20), [])
+        self.assertEqual(wake_trace.split([]), {"wakeups": 0})
+
+    def test_the_slowest_one_percent_and_its_largest_part(self):
+        # 98 wake-ups of 10 + 5 µs, then one where the interrupt came 300 µs late and one
+        # where the scheduler ran the thread 400 µs late: the p99 of the 100 sums (the 99th
+        # smallest) is 310 µs.
+        wakes = ([{"started_late_us": 0, "fire_late_us": 10, "fire_to_run_us": 5}] * 98 +
+                 [{"started_late_us": 0, "fire_late_us": 300, "fire_to_run_us": 10},
+                  {"started_late_us": 0, "fire_late_us": 2, "fire_to_run_us": 400}])
+        s = wake_trace.split(wakes)
+        self.assertEqual(s["wakeups"], 100)
+        self.assertEqual(s["tail"]["from_us"], 310)
+        self.assertEqual(s["tail"]["wakeups"], 2)
+        self.assertEqual(s["tail"]["largest_part"],
+                         {"interrupt": 1, "scheduler": 1, "before_sleep": 0})
+        self.assertEqual(s["tail"]["fire_late_us"]["max"], 300)
+        self.assertEqual(s["fire_to_run_us"]["p50"], 5)
+
+
 class TimeSplitTest(unittest.TestCase):
     def test_read_from_the_cell_and_daemon_end_lines(self):
         with tempfile.TemporaryDirectory() as d:
@@ -134,6 +213,11 @@ class TimeSplitTest(unittest.TestCase):
 
 
 class GoalsTest(unittest.TestCase):
+    @staticmethod
+    def traced(late_interrupt_us):
+        return ([{"started_late_us": 0, "fire_late_us": 10, "fire_to_run_us": 5}] * 49 +
+                [{"started_late_us": 0, "fire_late_us": late_interrupt_us, "fire_to_run_us": 7}])
+
     def report(self):
         late = {"n": 10, "min": 1, "p50": 20, "p99": 90, "max": 300}
         return {
@@ -143,7 +227,10 @@ class GoalsTest(unittest.TestCase):
                  "sync_overlap": {"faults": 2, "cycles": 20000, "threshold_us": 750.0,
                                   "cyclictest_samples_beyond": 3, "cyclictest_samples": 20000}},
                 {"interval_ms": 4.0, "ratio_p99": 1.5, "contourd_late_us": late,
-                 "cyclictest_latency_us": dict(late, p99=60)}]},
+                 "cyclictest_latency_us": dict(late, p99=60),
+                 "trace": {"status": "ok", "events_lost": 0,
+                           "contourd": wake_trace.split(self.traced(300)),
+                           "cyclictest": wake_trace.split(self.traced(200))}}]},
             "sync_to_command": {"status": "ok", "period_ms": 4.0, "sources": {"robot": {
                 "sync_to_send_us": dict(late, p99=80),
                 "stages_us": {k: late for k in ("late_us", "read_us", "compute_us",
@@ -169,6 +256,12 @@ class GoalsTest(unittest.TestCase):
         self.assertIn("run-scenario exit 1", rows[7]["reason"])
         self.assertIn("cyclictest alone", rows[2]["reason"])
         self.assertIn("4 ms: contourd p99 90 µs against cyclictest p99 60 µs", rows[1]["reason"])
+        # The kernel's trace of the same runs: the slowest 1 % (the one late wake-up of 50)
+        # lost its time to the timer interrupt, in both programs.
+        self.assertIn("contourd's slowest 1 % (1 of 50 wake-ups, from 307 µs) lost most time "
+                      "to the timer interrupt in 1, to the scheduler in 0", rows[1]["reason"])
+        self.assertIn("cyclictest's slowest 1 % (1 of 50 wake-ups, from 207 µs)",
+                      rows[1]["reason"])
         self.assertEqual(rows[0]["reason"], "")
 
 if __name__ == "__main__":

@@ -28,7 +28,8 @@ def valid_report():
         "control_cost": {"status": "ok", "modes": modes},
         "wakeup": {"status": "ok", "intervals": [{
             "interval_ms": 1.0, "contourd_late_us": summary(30),
-            "cyclictest_latency_us": summary(20), "ratio_p50": 1.5, "ratio_p99": 1.2}]},
+            "cyclictest_latency_us": summary(20), "ratio_p50": 1.5, "ratio_p99": 1.2,
+            "trace": {"status": "not_run", "reason": "tracefs needs root"}}]},
         "sync_to_command": {"status": "ok", "budget_us": 2000, "sources": {
             "robot": {"sync_to_send_us": summary(80), "stages_us": stages},
             "cell_fast": {"status": "not_run", "reason": "no cell"}}},
@@ -105,6 +106,20 @@ class SchemaTest(unittest.TestCase):
         statuses = schema.check(doc)
         self.assertEqual(statuses["sync_to_command"], "ok")
         self.assertEqual(statuses["sync_to_command.sources.cell_fast"], "failed")
+
+    def test_wake_trace_taken_or_said_why_not(self):
+        doc = valid_report()
+        del doc["wakeup"]["intervals"][0]["trace"]["reason"]
+        self.assert_rejected(doc, "wakeup.intervals.0.trace.reason")
+        parts = ("started_late_us", "fire_late_us", "fire_to_run_us")
+        split = {"wakeups": 10, **{k: summary(5) for k in parts},
+                 "tail": {"from_us": 29, "wakeups": 1, **{k: summary(9) for k in parts},
+                          "largest_part": {"interrupt": 1, "scheduler": 0, "before_sleep": 0}}}
+        doc["wakeup"]["intervals"][0]["trace"] = {
+            "status": "ok", "events_lost": 0, "contourd": split, "cyclictest": {"wakeups": 0}}
+        schema.check(doc)
+        del split["tail"]["fire_to_run_us"]["p99"]
+        self.assert_rejected(doc, "trace.contourd.tail.fire_to_run_us.p99: missing")
 
     def test_sched_fifo_verdict_must_be_stated(self):
         doc = valid_report()

@@ -107,12 +107,14 @@ def parse_strace_summary(text):
 
 def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, cycles, config_for,
         robot="paced", robot_fifo_priority=None, external_port=None, strace=False,
-        daemon_args=(), note="", count_heap=False):
+        daemon_args=(), note="", count_heap=False, window=None):
     """Runs contourd until `cycles` cycles after the warm-up are in its CSV, then stops it.
 
     config_for(port, csv_path) -> YAML text. robot: "paced" (status frames every period: the
     sync), "echo" (one status per command) or None (external_port is already listening).
-    count_heap: preload the heap-counting shim and read its table at both ends of the window."""
+    count_heap: preload the heap-counting shim and read its table at both ends of the window.
+    window: an object whose start(pid) and stop() are called at the measured window's ends (the
+    kernel trace of wake_trace)."""
     os.makedirs(workdir, exist_ok=True)
     csv_path = os.path.join(workdir, "telemetry.csv")
     cfg_path = os.path.join(workdir, "contourd.yaml")
@@ -173,12 +175,16 @@ def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, cycles, 
                 if count_heap:
                     first["heap"] = alloc_count.read(heap_table)
                 policy = proc.scheduling(daemon.pid)
+                if window is not None:
+                    window.start(daemon.pid)
                 if strace:
                     tracer = log.popen(part, ["strace", "-c", "-o", strace_path, "-p",
                                               str(daemon.pid)],
                                        note=f"{note}: syscalls of the cycle thread",
                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             if first is not None and rows >= warmup + cycles:
+                if window is not None:
+                    window.stop()
                 if tracer is not None:
                     processes.stop(tracer, signal.SIGINT, 10)
                     rows = counter.rows()
@@ -206,6 +212,7 @@ def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, cycles, 
     daemon_log = parse_log(open(log_path).read())
     result = {
         "name": name,
+        "pid": daemon.pid,  # = the cycle thread's id: the main thread runs the cycle
         "period_s": period_s,
         "sync_delay_s": sync_delay_s,
         "warmup_cycles": warmup,

@@ -62,7 +62,7 @@ def _wakeup_ratio(r):
         f"{i['interval_ms']:g} ms: contourd p99 {i['contourd_late_us']['p99']} µs against "
         f"cyclictest p99 {i['cyclictest_latency_us']['p99']} µs, maxima "
         f"{i['contourd_late_us']['max']} / {i['cyclictest_latency_us']['max']} µs" +
-        _round_spread(i) for i in ones if i["ratio_p99"] > 1.2)
+        _round_spread(i) + _traced_tail(i) for i in ones if i["ratio_p99"] > 1.2)
     return _row(measure, goal, measured, met, reason)
 
 
@@ -76,6 +76,30 @@ def _round_spread(i):
         return ""
     return (f"; between the rounds of this run cyclictest's own p99 ranged "
             f"{min(ref)} to {max(ref)} µs and contourd's {min(ours)} to {max(ours)} µs")
+
+
+def _traced_tail(i):
+    """What the kernel's trace of the same runs says made the slowest 1 % late (wake_trace)."""
+    t = i.get("trace")
+    if not t or t.get("status") != "ok":
+        return ""
+    parts = []
+    for who in ("contourd", "cyclictest"):
+        s = t[who]
+        if not s.get("wakeups"):
+            parts.append(f"{who}: no traced wake-ups")
+            continue
+        tail, largest = s["tail"], s["tail"]["largest_part"]
+        parts.append(
+            f"{who}'s slowest 1 % ({tail['wakeups']} of {s['wakeups']} wake-ups, from "
+            f"{tail['from_us']} µs) lost most time to the timer interrupt in "
+            f"{largest['interrupt']}, to the scheduler in {largest['scheduler']}, before the "
+            f"sleep in {largest['before_sleep']} (interrupt late p50 / max "
+            f"{tail['fire_late_us']['p50']} / {tail['fire_late_us']['max']} µs, thread running "
+            f"after it p50 / max {tail['fire_to_run_us']['p50']} / "
+            f"{tail['fire_to_run_us']['max']} µs)")
+    lost = f" ({t['events_lost']} trace events lost)" if t["events_lost"] else ""
+    return "; the kernel's trace of the same runs" + lost + ": " + "; ".join(parts)
 
 
 def _sync_overlap(r):

@@ -95,13 +95,49 @@ def _wakeup(p):
                 f"itself woke that late {o['cyclictest_samples_beyond']} times in "
                 f"{o['cyclictest_samples']} samples of the same run.")
     table = _table(("interval", "", "n", "min µs", "p50 µs", "p99 µs", "max µs"), rows)
-    return head + table + (
+    return head + table + _wakeup_trace(p) + (
         "\n\n" + "\n".join(notes) + "\n\n"
         "contourd runs with `sync.source: timer`; `late_us` is how late the cycle woke for the "
         "sensing instant (tick + sync delay), an absolute `clock_nanosleep` as in cyclictest "
         f"(`-m -p {p['priority']}`; it also holds `/dev/cpu_dma_latency` at 0 while it runs, "
         "as contourd does with `realtime.cpu_dma_latency_us: 0`). Both are truncated to whole "
         "µs.")
+
+
+def _wakeup_trace(p):
+    """The kernel's split of the same runs' wake-ups (wake_trace), when it was taken."""
+    traces = [(i, i.get("trace", {})) for i in p["intervals"]]
+    skipped = [t for _, t in traces if t.get("status") != "ok"]
+    if skipped:
+        return f"\n\nKernel trace of the wake-ups: {skipped[0].get('reason', 'not taken')}."
+    rows = []
+    for i, t in traces:
+        for who in ("contourd", "cyclictest"):
+            s = t[who]
+            if not s.get("wakeups"):
+                rows.append([f"{i['interval_ms']:g} ms", who, "0", "", "", "", "", ""])
+                continue
+            tail, largest = s["tail"], s["tail"]["largest_part"]
+            rows.append([
+                f"{i['interval_ms']:g} ms", who, str(s["wakeups"]),
+                " / ".join(str(s["fire_late_us"][k]) for k in ("p50", "p99", "max")),
+                " / ".join(str(s["fire_to_run_us"][k]) for k in ("p50", "p99", "max")),
+                " / ".join(str(s["started_late_us"][k]) for k in ("p50", "p99", "max")),
+                f"{tail['wakeups']} from {tail['from_us']} µs",
+                f"{largest['interrupt']} / {largest['scheduler']} / {largest['before_sleep']}"])
+    lost = sum(t["events_lost"] for _, t in traces)
+    return (
+        "\n\n**Where the wake-up time went** (the kernel's trace of the same runs: "
+        "`hrtimer_start`, `hrtimer_expire_entry`, `sched_switch` in a tracefs instance, "
+        "`trace_clock` mono; contourd's wake-ups are those of its sync-delay sleep, the one "
+        "`late_us` measures; armed and disarmed when the bench sees the measured window begin and "
+        "end in the telemetry file, which its writer fills up to 100 ms late, so the traced "
+        "wake-ups are most, not all, of the measured cycles; " +
+        (f"{lost} events lost to a full buffer" if lost else "no event lost") + "):\n\n" +
+        _table(("interval", "", "traced wake-ups", "timer interrupt late p50 / p99 / max µs",
+                "thread running after the interrupt p50 / p99 / max µs",
+                "sleep begun after its expiry p50 / p99 / max µs", "slowest 1 %",
+                "of these, most time lost to: interrupt / scheduler / before the sleep"), rows))
 
 
 def _sync(p):

@@ -54,6 +54,26 @@ def _numbers_everywhere(node, path="report"):
         _numbers_everywhere(v, f"{path}.{k}")
 
 
+def _wake_trace(doc, path):
+    """The kernel trace of the wake-ups: taken (both programs split) or said why not."""
+    status = _get(doc, f"{path}.status")
+    if status == "not_run":
+        if not _get(doc, f"{path}.reason"):
+            raise SchemaError(f"{path}.reason: empty")
+        return
+    if status != "ok":
+        raise SchemaError(f"{path}.status: {status!r} is not ok or not_run")
+    _number(doc, f"{path}.events_lost")
+    for who in ("contourd", "cyclictest"):
+        if _number(doc, f"{path}.{who}.wakeups") == 0:
+            continue
+        for part in ("started_late_us", "fire_late_us", "fire_to_run_us"):
+            _summary(doc, f"{path}.{who}.{part}")
+            _summary(doc, f"{path}.{who}.tail.{part}")
+        for part in ("interrupt", "scheduler", "before_sleep"):
+            _number(doc, f"{path}.{who}.tail.largest_part.{part}")
+
+
 def _part_ok(doc, part, statuses):
     p = f"{part}"
     if part == "control_cost":
@@ -71,6 +91,7 @@ def _part_ok(doc, part, statuses):
             _summary(doc, f"{q}.cyclictest_latency_us")
             _number(doc, f"{q}.ratio_p50")
             _number(doc, f"{q}.ratio_p99")
+            _wake_trace(doc, f"{q}.trace")
     elif part == "sync_to_command":
         _number(doc, f"{p}.budget_us")
         for src, source in _get(doc, f"{p}.sources").items():

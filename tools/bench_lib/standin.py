@@ -7,7 +7,7 @@ ROBOT_FIFO_PRIORITY = 70  # below the daemon's 80: the stand-in never delays the
 
 
 def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, sync_source, cycles,
-        robot_fifo, strace=False, note="", cpu_dma_latency_us=-1, count_heap=False):
+        robot_fifo, strace=False, note="", cpu_dma_latency_us=-1, count_heap=False, window=None):
     """The daemon always asks for SCHED_FIFO 80 and locked memory (and warns when refused);
     robot_fifo: run the stand-in SCHED_FIFO too (when this user may)."""
     sysfs = os.path.join(workdir, "sysfs")
@@ -23,7 +23,8 @@ def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, sync_sou
                           sync_delay_s=sync_delay_s, cycles=cycles, config_for=config_for,
                           robot="paced" if sync_source == "robot" else "echo",
                           robot_fifo_priority=ROBOT_FIFO_PRIORITY if robot_fifo else None,
-                          strace=strace, note=note, count_heap=count_heap)
+                          strace=strace, note=note, count_heap=count_heap,
+                          window=window)
 
 
 def run_summary(result):
