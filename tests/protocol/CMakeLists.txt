@@ -1,1 +1,2 @@
 contourd_test(protocol_test frames_test.cpp LIBS contourd_protocol)
+contourd_test(egm_codec_test egm_codec_test.cpp LIBS contourd_protocol contourd_protocol_egm_pb)
