@@ -162,7 +162,23 @@ robot:
                              # longer than this means a stalled peer and closes the link, s;
                              # more than 0, up to 60. default: 0.002
   max_commands_behind: 3     # The robot falling further behind than this many commands is a
-                             # fault; 1 to 100. default: 3
+                             # fault (socket interface); 1 to 100. default: 3
+  interface: socket          # socket (rapid/ContourServer.mod over TCP: port, timeouts above) |
+                             # egm (ABB Externally Guided Motion over UDP, rapid/ContourEGM.mod:
+                             # the egm keys below; with sync.source robot each EgmRobot message
+                             # is the sync). default: socket
+  egm:
+    port: 6510               # UDP port contourd listens on: the UdpUc device's remote port in
+                             # the controller's SIO.cfg; 1 to 65535. default: 6510
+    timeout_s: 0.1           # No EgmRobot from robot.host for this long ends the session (a
+                             # link_down fault while running), s; more than 0, up to 60.
+                             # default: 0.1
+    max_seqno_gap: 5         # An EgmRobot whose seqno jumps by more than this (more than 4
+                             # messages lost) is a messages_lost fault while running; every
+                             # gap is counted; 1 to 1000. default: 5
+    max_tracking_error_mm: 50  # The measured TCP further than this from the reference contourd
+                             # sent is a tracking_lost fault while running, mm; more than 0, up
+                             # to 1000. default: 50
 
 sync:
   source: gpio               # REQUIRED. gpio (the robot's 50 ms pulse on a GPIO line) | robot

@@ -34,6 +34,10 @@ constexpr std::array<Choice<AntiWindup>, 3> anti_windup_choices{{
     {"conditional_integration", AntiWindup::conditional_integration},
     {"back_calculation", AntiWindup::back_calculation},
 }};
+constexpr std::array<Choice<RobotInterface>, 2> robot_interface_choices{{
+    {"socket", RobotInterface::socket},
+    {"egm", RobotInterface::egm},
+}};
 constexpr std::array<Choice<SyncSource>, 3> sync_choices{{
     {"gpio", SyncSource::gpio},
     {"robot", SyncSource::robot},
@@ -345,7 +349,17 @@ void read_robot(MapReader& top, RobotConfig& r) {
   m.number("io_timeout_s", r.io_timeout_s, Need::optional,
            above_up_to(0.0, max_link_timeout_s, "s"));
   m.integer("max_commands_behind", r.max_commands_behind, Need::optional, 1, 100);
+  m.choice("interface", r.interface, Need::optional, robot_interface_choices);
+  MapReader egm = m.child("egm", Need::optional);
+  egm.integer("port", r.egm.port, Need::optional, 1, 65535);
+  egm.number("timeout_s", r.egm.timeout_s, Need::optional,
+             above_up_to(0.0, max_link_timeout_s, "s"));
+  egm.integer("max_seqno_gap", r.egm.max_seqno_gap, Need::optional, 1, 1000);
+  egm.number("max_tracking_error_mm", r.egm.max_tracking_error_mm, Need::optional,
+             above_up_to(0.0, 1000.0, "mm"));
+  egm.finish();
   m.finish();
+  r.egm.host = r.host;
 }
 
 void read_sync(MapReader& top, const Reference& period, SyncConfig& s) {

@@ -3,6 +3,7 @@ add_library(contourd_control STATIC
   pid.cpp
   motion_priority.cpp
   vector_integration.cpp
-  control_law.cpp)
+  control_law.cpp
+  tool_pose.cpp)
 contourd_room_headers(contourd_control control)
 target_link_libraries(contourd_control PUBLIC contourd_vocabulary Eigen3::Eigen)

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "contourd/io/asio_robot_link.hpp"
+#include "contourd/io/egm_robot_link.hpp"
 #include "contourd/io/gpiod_sync.hpp"
 #include "contourd/io/iio_tool_sensors.hpp"
 #include "contourd/io/robot_sync.hpp"
@@ -50,7 +51,15 @@ util::Nanos joystick_pump_period_ns(const config::Config& cfg) {
 
 DeviceSet open_devices(const config::Config& cfg) {
   DeviceSet d;
-  d.link = take<io::RobotLink>(io::AsioRobotLink::open(cfg.robot), d.errors);
+  switch (cfg.robot.interface) {
+    case config::RobotInterface::socket:
+      d.link = take<io::RobotLink>(io::AsioRobotLink::open(cfg.robot), d.errors);
+      break;
+    case config::RobotInterface::egm:
+      d.egm_target = std::make_unique<runtime::EgmTarget>();
+      d.link = take<io::RobotLink>(io::EgmRobotLink::open(cfg.robot.egm, *d.egm_target), d.errors);
+      break;
+  }
 
   switch (cfg.sync.source) {
     case config::SyncSource::gpio:

@@ -11,11 +11,13 @@
 #include "contourd/io/sync_source.hpp"
 #include "contourd/io/tool_sensors.hpp"
 #include "contourd/runtime/cycle.hpp"
+#include "contourd/runtime/egm_target.hpp"
 
 namespace contourd::daemon {
 
 /// The daemon's devices, owned for the life of the process.
 struct DeviceSet {
+  std::unique_ptr<runtime::EgmTarget> egm_target;  ///< the EGM link's pose arithmetic
   std::unique_ptr<io::RobotLink> link;
   std::unique_ptr<io::SyncSource> sync;
   std::unique_ptr<io::ToolSensors> sensors;

@@ -1,6 +1,7 @@
 # Device implementations behind the interfaces in include/contourd/io/.
 add_library(contourd_io STATIC
   asio_robot_link.cpp
+  egm_robot_link.cpp
   stamped_receive.cpp
   robot_sync.cpp
   timer_sync.cpp

@@ -571,6 +571,12 @@ LinkState AsioRobotLink::state() const { return impl_->state; }
 const StatusEvent& AsioRobotLink::latest_status() const { return impl_->latest; }
 const LinkStats& AsioRobotLink::stats() const { return impl_->stats; }
 const char* AsioRobotLink::last_error() const { return impl_->error; }
+RobotCondition AsioRobotLink::condition() const {
+  const std::uint32_t flags = impl_->latest.frame.flags;
+  if (flags & protocol::status_watchdog) return RobotCondition::watchdog;
+  if (flags & protocol::status_rejected) return RobotCondition::rejected;
+  return RobotCondition::ok;
+}
 const char* AsioRobotLink::peer() const { return impl_->peer; }
 std::uint64_t AsioRobotLink::connect_attempts() const { return impl_->attempts; }
 util::Nanos AsioRobotLink::next_connect_ns() const { return impl_->next_connect_ns; }

@@ -37,7 +37,8 @@ util::Nanos realtime_stamp_to_monotonic_ns(const timespec& stamp, util::Nanos no
   return t;
 }
 
-StampedRead receive_stamped(int fd, std::byte* buf, std::size_t len, util::Nanos now_ns) {
+StampedRead receive_stamped(int fd, std::byte* buf, std::size_t len, util::Nanos now_ns,
+                            sockaddr_storage* from, socklen_t* from_len) {
   iovec iov{buf, len};
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(scm_timestamping))];
   msghdr msg{};
@@ -45,12 +46,17 @@ StampedRead receive_stamped(int fd, std::byte* buf, std::size_t len, util::Nanos
   msg.msg_iovlen = 1;
   msg.msg_control = control;
   msg.msg_controllen = sizeof control;
+  if (from != nullptr) {
+    msg.msg_name = from;
+    msg.msg_namelen = sizeof(sockaddr_storage);
+  }
   StampedRead out;
   out.bytes = ::recvmsg(fd, &msg, MSG_DONTWAIT);
   if (out.bytes < 0) {
     out.error = errno;
     return out;
   }
+  if (from_len != nullptr) *from_len = msg.msg_namelen;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
     if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPING) {
       scm_timestamping stamps{};

@@ -3,6 +3,8 @@
 // software RX stamp taken as the packet reached the network stack), converted to
 // CLOCK_MONOTONIC: a status frame is stamped when it reached this host, not when the cycle woke
 // up to read it, so the sync-to-command figure includes the wake-up.
+#include <sys/socket.h>
+
 #include <cstddef>
 
 #include "contourd/util/time.hpp"
@@ -21,8 +23,10 @@ struct StampedRead {
 
 /// One non-blocking recvmsg into `buf`. `now_ns` (CLOCK_MONOTONIC, taken just before) bounds the
 /// converted stamp: a stamp after it or more than a second before it (the wall clock stepped
-/// between the two readings) is dropped rather than trusted.
-StampedRead receive_stamped(int fd, std::byte* buf, std::size_t len, util::Nanos now_ns);
+/// between the two readings) is dropped rather than trusted. `from` (a datagram socket's): the
+/// sender's address, `*from_len` its length.
+StampedRead receive_stamped(int fd, std::byte* buf, std::size_t len, util::Nanos now_ns,
+                            sockaddr_storage* from = nullptr, socklen_t* from_len = nullptr);
 
 /// CLOCK_REALTIME `stamp` on the monotonic time line, with the two clocks' offset now; 0 when
 /// the result is not within [now_ns - 1 s, now_ns].

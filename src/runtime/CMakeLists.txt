@@ -6,7 +6,8 @@ add_library(contourd_runtime STATIC
   state_machine.cpp
   realtime.cpp
   telemetry_writer.cpp
-  fault.cpp)
+  fault.cpp
+  egm_target.cpp)
 contourd_room_headers(contourd_runtime runtime)
 target_link_libraries(contourd_runtime
   PUBLIC contourd_config contourd_control contourd_safety contourd_io contourd_protocol

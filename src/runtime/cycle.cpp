@@ -94,6 +94,7 @@ void Cycle::log_link_changes() {
     protocol_errors_seen_ = ls.protocol_errors;
     telemetry_.log(LogLevel::error, "%s", dev_.link.last_error());
   }
+  report_datagrams(ls);
   if (now == link_state_seen_) return;
   if (now == io::LinkState::connected) {
     faults_.robot_connected(util::monotonic_now_ns());
@@ -103,6 +104,29 @@ void Cycle::log_link_changes() {
     telemetry_.log(LogLevel::warn, "robot disconnected: %s", dev_.link.last_error());
   }
   link_state_seen_ = now;
+}
+
+// Datagrams a datagram link ignored (from strangers, undecodable) and messages it lost: counted
+// always, reported at most once a second, so that a flood cannot flood the log too.
+void Cycle::report_datagrams(const io::LinkStats& ls) {
+  constexpr util::Nanos report_interval_ns = 1'000'000'000;
+  const std::uint64_t ignored = ls.foreign_datagrams + ls.bad_datagrams;
+  if (ignored == ignored_datagrams_seen_ && ls.messages_lost == messages_lost_seen_) return;
+  const util::Nanos now = util::monotonic_now_ns();
+  if (datagrams_reported_ns_ != 0 && now - datagrams_reported_ns_ < report_interval_ns) return;
+  if (ignored != ignored_datagrams_seen_) {
+    telemetry_.log(LogLevel::warn, "robot link: %llu datagrams ignored (%llu in all); newest: %s",
+                   number(ignored - ignored_datagrams_seen_), number(ignored),
+                   dev_.link.last_error());
+  }
+  if (ls.messages_lost != messages_lost_seen_) {
+    telemetry_.log(LogLevel::warn, "robot link: %llu messages lost (%llu in all, in %llu gaps)",
+                   number(ls.messages_lost - messages_lost_seen_), number(ls.messages_lost),
+                   number(ls.seq_gaps));
+  }
+  ignored_datagrams_seen_ = ignored;
+  messages_lost_seen_ = ls.messages_lost;
+  datagrams_reported_ns_ = now;
 }
 
 // The constant delay between sync and sensing (paper 4.1).
@@ -146,6 +170,7 @@ void Cycle::decide(Trace& t) {
   const std::uint64_t connects = dev_.link.stats().connects;
   Observation obs;
   obs.link_connected = t.link_connected;
+  obs.robot_ready = dev_.link.condition() == io::RobotCondition::ok;
   obs.new_connection = connects != connects_seen_;
   connects_seen_ = connects;
   obs.joystick_neutral = t.neutral;
@@ -200,12 +225,13 @@ void Cycle::limit(Trace& t) {
 }
 
 void Cycle::send(Trace& t) {
+  const util::Nanos t_send = util::monotonic_now_ns();
   if (t.link_connected) t.sent = dev_.link.send(t.frame);
   t.t_sent = util::monotonic_now_ns();
   if (t.sent == io::SendStatus::sent) ++stats_.commands_sent;
   t.overrun = t.t_sent - t.t_sync > period_ns_;
   if (t.overrun) ++stats_.overruns;
-  faults_.command_sent(t.t_sent, t.overrun);
+  faults_.command_sent(t_send, t.overrun);
 }
 
 void Cycle::record(const Trace& t) {

@@ -39,6 +39,16 @@ const char* to_string(Fault f) {
       return "joystick_lost";
     case Fault::overrun_streak:
       return "overrun_streak";
+    case Fault::egm_stopped:
+      return "egm_stopped";
+    case Fault::motors_off:
+      return "motors_off";
+    case Fault::rapid_stopped:
+      return "rapid_stopped";
+    case Fault::tracking_lost:
+      return "tracking_lost";
+    case Fault::messages_lost:
+      return "messages_lost";
   }
   return "unknown";
 }

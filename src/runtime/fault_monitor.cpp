@@ -44,8 +44,8 @@ Fault FaultMonitor::check(const io::SyncEvent& sync, const io::SensorRead& senso
   return f;
 }
 
-void FaultMonitor::command_sent(util::Nanos t_sent_ns, bool overrun) {
-  previous_send_ns_ = t_sent_ns;
+void FaultMonitor::command_sent(util::Nanos t_send_ns, bool overrun) {
+  previous_send_ns_ = t_send_ns;
   overrun_streak_ = overrun ? overrun_streak_ + 1 : 0;
 }
 
@@ -59,7 +59,7 @@ Fault FaultMonitor::check_sync(const io::SyncEvent& sync) const {
       break;
   }
   if (sync.events > 1) return Fault::sync_burst;
-  // Stamped before the previous cycle had sent its command: that cycle overran the sync.
+  // Stamped before the previous cycle began to send its command: that cycle overran the sync.
   if (sync.t_ns < previous_send_ns_) return Fault::sync_overlap;
   return Fault::none;
 }
@@ -86,9 +86,31 @@ Fault FaultMonitor::check_robot(bool running) {
   const io::LinkStats& ls = link_.stats();
   if (ls.status_frames == status_frames_seen_) return Fault::none;
   status_frames_seen_ = ls.status_frames;
-  const std::uint32_t flags = link_.latest_status().frame.flags;
-  if (flags & protocol::status_watchdog) return Fault::robot_watchdog;
-  if (flags & protocol::status_rejected) return Fault::robot_rejected;
+  switch (link_.condition()) {
+    case io::RobotCondition::ok:
+      break;
+    case io::RobotCondition::watchdog:
+      return Fault::robot_watchdog;
+    case io::RobotCondition::rejected:
+      return Fault::robot_rejected;
+    // The EGM session's own state: before running (the RAPID program still starting EGM, the
+    // operator switching the motors on) it is no fault yet.
+    case io::RobotCondition::egm_stopped:
+      if (running) return Fault::egm_stopped;
+      break;
+    case io::RobotCondition::motors_off:
+      if (running) return Fault::motors_off;
+      break;
+    case io::RobotCondition::rapid_stopped:
+      if (running) return Fault::rapid_stopped;
+      break;
+    case io::RobotCondition::tracking_lost:
+      if (running) return Fault::tracking_lost;
+      break;
+    case io::RobotCondition::messages_lost:
+      if (running) return Fault::messages_lost;
+      break;
+  }
   if (running && ls.commands_behind > max_commands_behind_) return Fault::robot_behind;
   return Fault::none;
 }

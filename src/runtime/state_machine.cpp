@@ -31,8 +31,8 @@ Decision StateMachine::step(const Observation& obs) {
     case State::ready:
       if (!obs.link_connected) {
         state_ = State::waiting_for_robot;
-      } else if (obs.joystick_neutral && !obs.joystick_replugged && !obs.mode_changed &&
-                 !obs.new_connection) {
+      } else if (obs.robot_ready && obs.joystick_neutral && !obs.joystick_replugged &&
+                 !obs.mode_changed && !obs.new_connection) {
         state_ = State::running;
         d.reset_controllers = true;
       }

@@ -124,7 +124,7 @@ TEST(ConfigLoaderErrors, UnknownKeyListsTheAllowedKeys) {
 }
 
 TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
-  // One stray key `zz` in each of the 22 maps of a file that is otherwise complete and valid:
+  // One stray key `zz` in each of the 23 maps of a file that is otherwise complete and valid:
   // after every line that opens a map ("name:" alone), a `zz: 1` one level deeper.
   std::ifstream in(data_dir + "/all_keys.yaml");
   ASSERT_TRUE(in.good());
@@ -159,6 +159,7 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
       "sensors.channels.theta_x.zz",
       "sensors.channels.theta_y.zz",
       "robot.zz",
+      "robot.egm.zz",
       "sync.zz",
       "sync.gpio.zz",
       "telemetry.zz",
@@ -188,6 +189,13 @@ TEST(ConfigLoaderErrors, BadEnum) {
   EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  log_level: verbose\n")),
             "t.yaml:20:14: telemetry.log_level: 'verbose' is not allowed; allowed: trace, debug, "
             "info, warn, error");
+  EXPECT_EQ(errors_of(minimal_with("host: 127.0.0.1", "host: 127.0.0.1\n  interface: tcp")),
+            "t.yaml:17:14: robot.interface: 'tcp' is not allowed; allowed: socket, egm");
+  EXPECT_EQ(
+      errors_of(minimal_with("host: 127.0.0.1", "host: 127.0.0.1\n  egm: {port: 0, timeout_s: 0}")),
+      "t.yaml:17:15: robot.egm.port: 0 is out of range; allowed 1 to 65535\n"
+      "t.yaml:17:29: robot.egm.timeout_s: 0 is out of range; allowed more than 0, up to "
+      "60 s");
   EXPECT_EQ(errors_of(minimal_plus("joystick:\n  source: hid\n")),
             "t.yaml:20:11: joystick.source: 'hid' is not allowed; allowed: sdl, script");
 }

@@ -106,7 +106,7 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  EXPECT_EQ(all.size(), 115u);  // 11 sections and 104 keys below them
+  EXPECT_EQ(all.size(), 121u);  // 11 sections, 1 subsection (robot.egm) and 109 keys
 }
 
 TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
@@ -209,6 +209,12 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_DOUBLE_EQ(c.robot.reconnect_backoff_max_s, 4.0);
   EXPECT_DOUBLE_EQ(c.robot.io_timeout_s, 0.001);
   EXPECT_EQ(c.robot.max_commands_behind, 6);
+  EXPECT_EQ(c.robot.interface, RobotInterface::egm);
+  EXPECT_EQ(c.robot.egm.host, "10.0.0.2");  // robot.host
+  EXPECT_EQ(c.robot.egm.port, 6600);
+  EXPECT_DOUBLE_EQ(c.robot.egm.timeout_s, 0.2);
+  EXPECT_EQ(c.robot.egm.max_seqno_gap, 9u);
+  EXPECT_DOUBLE_EQ(c.robot.egm.max_tracking_error_mm, 30.0);
 
   EXPECT_EQ(c.sync.source, SyncSource::robot);
   EXPECT_DOUBLE_EQ(c.sync.timeout_s, 0.1);
@@ -293,6 +299,11 @@ TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   EXPECT_DOUBLE_EQ(c.robot.reconnect_backoff_max_s, 2.0);
   EXPECT_DOUBLE_EQ(c.robot.io_timeout_s, 0.002);
   EXPECT_EQ(c.robot.max_commands_behind, 3);
+  EXPECT_EQ(c.robot.interface, RobotInterface::socket);
+  EXPECT_EQ(c.robot.egm.port, 6510);
+  EXPECT_DOUBLE_EQ(c.robot.egm.timeout_s, 0.1);
+  EXPECT_EQ(c.robot.egm.max_seqno_gap, 5u);
+  EXPECT_DOUBLE_EQ(c.robot.egm.max_tracking_error_mm, 50.0);
   EXPECT_DOUBLE_EQ(c.sync.timeout_s, 0.5);
   EXPECT_EQ(c.sync.gpio.chip, "gpiochip0");
   EXPECT_EQ(c.sync.gpio.line, 0u);

@@ -5,4 +5,5 @@ contourd_test(control_test
   motion_priority_test.cpp
   vector_integration_test.cpp
   control_law_test.cpp
+  tool_pose_test.cpp
   LIBS contourd_control)

@@ -87,6 +87,7 @@ inline std::string daemon_yaml(const std::string& sysfs_root, std::uint16_t port
     << "  connect_timeout_s: 0.5\n"
     << "  reconnect_backoff_max_s: 0.2\n"
     << "  max_commands_behind: " << v("robot.max_commands_behind", "3") << "\n"
+    << v("robot.egm", "")  // e.g. "  interface: egm\n  egm: {port: 6510}\n"
     << "sync:\n"
     << "  source: " << v("sync.source", "robot") << "\n"
     << "  timeout_s: " << v("sync.timeout_s", "5") << "\n"

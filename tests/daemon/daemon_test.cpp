@@ -3,19 +3,38 @@
 // the status frame that is the sync, and waits for the command it causes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
 
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include "contourd/control/control_law.hpp"
 #include "daemon_env.hpp"
+#include "fake_egm_robot.hpp"
 
 namespace contourd::testing {
 namespace {
 
 using namespace std::chrono_literals;
 using fakes::DaemonProcess;
+
+/// A UDP port free a moment ago (the kernel's choice for port 0), for the daemon to listen on.
+std::uint16_t free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
 
 class DaemonTest : public ::testing::Test {
  protected:
@@ -31,11 +50,15 @@ class DaemonTest : public ::testing::Test {
                       daemon_yaml(tool_.tree.root(), robot_.port(), csv_path_, overrides));
   }
 
-  std::unique_ptr<DaemonProcess> start(std::vector<std::string> extra = {}) {
+  /// The daemon, connected to the fake TCP robot (wait_for_robot false: the EGM tests).
+  std::unique_ptr<DaemonProcess> start(std::vector<std::string> extra = {},
+                                       bool wait_for_robot = true) {
     std::vector<std::string> args{"--config", config_path_};
     args.insert(args.end(), extra.begin(), extra.end());
     auto p = std::make_unique<DaemonProcess>(fakes::contourd_binary(), args, dir_);
-    EXPECT_TRUE(robot_.wait_for_connections(1, 5s)) << p->stderr_text();
+    if (wait_for_robot) {
+      EXPECT_TRUE(robot_.wait_for_connections(1, 5s)) << p->stderr_text();
+    }
     return p;
   }
 
@@ -323,6 +346,65 @@ TEST_F(DaemonTest, TimerSourceHolds4msFor2000Cycles) {
   for (std::size_t i = 1; i + 1 < cmds.size(); ++i) {
     EXPECT_EQ(cmds[i].frame.seq, cmds[i - 1].frame.seq + 1);
   }
+}
+
+TEST_F(DaemonTest, EgmRobotClockedHolds4msFor2000Cycles) {
+  // The robot's EgmRobot every 4 ms is the sync; each is answered with one EgmSensor.
+  fakes::FakeEgmRobot egm;
+  const std::uint16_t port = free_udp_port();
+  write_config({{"cycle.period_s", "0.004"},
+                {"cycle.sync_delay_s", "0.0005"},
+                {"sync.source", "robot"},
+                {"sync.timeout_s", "0.5"},
+                {"robot.egm", "  interface: egm\n  egm: {port: " + std::to_string(port) +
+                                  ", timeout_s: 0.5}\n"}});
+  egm.set_target_port(port);
+  egm.follow(true);
+  auto daemon = start({}, false);
+  egm.stream_every(4ms, /*paced_by_replies=*/true);  // a busy machine slows it, never bunches it
+  ASSERT_TRUE(egm.wait_for_replies(2000, 60s)) << daemon->stderr_text();
+  egm.stop_streaming();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(5s), 0) << daemon->stderr_text();
+  const auto replies = egm.replies();
+  std::size_t undecoded = 0, not_correction = 0, seq_breaks = 0;
+  for (std::size_t i = 0; i < replies.size(); ++i) {
+    undecoded += !replies[i].decoded;
+    not_correction +=
+        replies[i].message.header().mtype() != abb::egm::EgmHeader::MSGTYPE_CORRECTION;
+    if (i > 0) {
+      seq_breaks +=
+          replies[i].message.header().seqno() != replies[i - 1].message.header().seqno() + 1;
+    }
+  }
+  EXPECT_EQ(undecoded, 0u);
+  EXPECT_EQ(not_correction, 0u);
+  EXPECT_EQ(seq_breaks, 0u) << "one session, every answer numbered in turn";
+  const auto rows = read_csv(csv_path_);
+  ASSERT_GE(rows.size(), 2000u);
+  std::size_t running = 0, overruns = 0;
+  std::vector<long> late, read, send, total;
+  for (const auto& row : rows) {
+    running += row.at("state") == "running";
+    overruns += row.at("overrun") == "1";
+    late.push_back(std::stol(row.at("late_us")));
+    read.push_back(std::stol(row.at("read_us")));
+    send.push_back(std::stol(row.at("send_us")));
+    total.push_back(std::stol(row.at("sync_to_send_us")));
+  }
+  for (auto* v : {&late, &read, &send, &total}) std::sort(v->begin(), v->end());
+  std::printf("p50/p99 late %ld/%ld read %ld/%ld send %ld/%ld total %ld/%ld\n",
+              late[late.size() / 2], late[late.size() * 99 / 100], read[read.size() / 2],
+              read[read.size() * 99 / 100], send[send.size() / 2], send[send.size() * 99 / 100],
+              total[total.size() / 2], total[total.size() * 99 / 100]);
+  EXPECT_GT(running, 1900u) << daemon->stderr_text() << "\nlast row: state "
+                            << rows.back().at("state") << ", fault " << rows.back().at("fault")
+                            << ", late_us " << rows.back().at("late_us") << ", sync_to_send_us "
+                            << rows.back().at("sync_to_send_us");
+  // Programmed motion at 60 mm/s moved the reference (the robot followed it).
+  const auto& last = replies.back().message.planned().cartesian().pos();
+  EXPECT_GT(std::hypot(last.x() - 800.0, last.y()), 50.0);
+  std::printf("4 ms EGM run: %zu cycles, %zu overruns\n", rows.size(), overruns);
 }
 
 TEST_F(DaemonTest, TestSignalRunsOnTheRobotsClock) {

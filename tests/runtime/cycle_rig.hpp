@@ -1,7 +1,9 @@
 #pragma once
 // CycleRig: the cycle in-process against real device code on fakes: IIO sensors on a sysfs
-// tree, the Asio link to the fake robot over TCP (echoing each command with a status frame),
-// the GPIO-like FakeSync driven edge by edge, and a FakeJoystick.
+// tree, the Asio link to the fake robot over TCP (echoing each command with a status frame) or,
+// constructed with RobotInterface::egm, the EGM link to a FakeEgmRobot over UDP (an EgmRobot
+// before each cycle, its poses following the references), the GPIO-like FakeSync driven edge by
+// edge, and a FakeJoystick.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,8 +12,11 @@
 #include <vector>
 
 #include "contourd/io/asio_robot_link.hpp"
+#include "contourd/io/egm_robot_link.hpp"
 #include "contourd/io/iio_tool_sensors.hpp"
 #include "contourd/runtime/cycle.hpp"
+#include "contourd/runtime/egm_target.hpp"
+#include "fake_egm_robot.hpp"
 #include "fake_joystick.hpp"
 #include "fake_robot_server.hpp"
 #include "fake_sync.hpp"
@@ -23,7 +28,15 @@ using namespace std::chrono_literals;
 
 class CycleRig : public ::testing::Test {
  protected:
-  CycleRig() : sync_(util::seconds_to_ns(0.0008)) { configure(); }
+  explicit CycleRig(config::RobotInterface interface = config::RobotInterface::socket)
+      : sync_(util::seconds_to_ns(0.0008)) {
+    if (interface == config::RobotInterface::egm) {
+      egm_robot_ = std::make_unique<fakes::FakeEgmRobot>();
+      egm_robot_->follow(true);
+      cfg_.robot.interface = interface;
+    }
+    configure();
+  }
 
   /// Tests adjust cfg_ and call build() again before the first cycle.
   void configure() {
@@ -52,6 +65,9 @@ class CycleRig : public ::testing::Test {
     }
     cfg_.robot.host = "127.0.0.1";
     cfg_.robot.port = robot_.port();
+    cfg_.robot.egm.host = "127.0.0.1";
+    cfg_.robot.egm.port = 0;  // the kernel picks one
+    cfg_.robot.egm.timeout_s = 0.1;
     build();
   }
 
@@ -61,15 +77,25 @@ class CycleRig : public ::testing::Test {
     io::Opened<io::IioToolSensors> sensors = io::IioToolSensors::open(cfg_.sensors);
     ASSERT_TRUE(sensors.ok()) << sensors.error();
     sensors_ = sensors.take();
-    io::Opened<io::AsioRobotLink> link = io::AsioRobotLink::open(cfg_.robot);
-    ASSERT_TRUE(link.ok()) << link.error();
-    link_ = link.take();
+    if (egm_robot_) {
+      io::Opened<io::EgmRobotLink> link = io::EgmRobotLink::open(cfg_.robot.egm, egm_model_);
+      ASSERT_TRUE(link.ok()) << link.error();
+      std::unique_ptr<io::EgmRobotLink> egm = link.take();
+      egm_robot_->set_target_port(egm->local_port());
+      link_ = std::move(egm);
+    } else {
+      io::Opened<io::AsioRobotLink> link = io::AsioRobotLink::open(cfg_.robot);
+      ASSERT_TRUE(link.ok()) << link.error();
+      link_ = link.take();
+    }
     cycle_ = std::make_unique<Cycle>(cfg_, CycleDevices{sync_, *sensors_, joystick_, *link_},
                                      telemetry_, inputs_, false);
   }
 
-  /// One edge, one cycle; returns that cycle's telemetry record.
+  /// One edge, one cycle (with EGM, an EgmRobot first unless the robot is silenced); returns
+  /// that cycle's telemetry record.
   TelemetryRecord pulse_cycle() {
+    if (egm_robot_ && egm_streaming_) egm_robot_->send_now();
     sync_.pulse();
     cycle_->run_once();
     TelemetryRecord r, last;
@@ -102,11 +128,14 @@ class CycleRig : public ::testing::Test {
 
   fakes::SysfsTree tree_;
   fakes::FakeRobotServer robot_;
+  runtime::EgmTarget egm_model_;
+  std::unique_ptr<fakes::FakeEgmRobot> egm_robot_;  // with RobotInterface::egm
+  bool egm_streaming_ = true;                       // false: the EGM robot falls silent
   fakes::FakeSync sync_;
   fakes::FakeJoystick joystick_;
   config::Config cfg_;
   std::unique_ptr<io::IioToolSensors> sensors_;
-  std::unique_ptr<io::AsioRobotLink> link_;
+  std::unique_ptr<io::RobotLink> link_;
   TelemetryChannel telemetry_{1024};
   CycleInputs inputs_;
   std::unique_ptr<Cycle> cycle_;

@@ -35,6 +35,17 @@ TEST(StateMachine, RunsOnlyAfterNeutralOnAConnectedLink) {
   EXPECT_TRUE(d.reset_controllers);
 }
 
+TEST(StateMachine, ARobotThatCannotMoveKeepsItReady) {
+  StateMachine m(false);
+  Observation o = connected_neutral();
+  o.robot_ready = false;  // e.g. EGM activated, its movement not started
+  EXPECT_EQ(m.step(o).state, State::ready);
+  EXPECT_EQ(m.step(o).state, State::ready);
+  EXPECT_FALSE(m.step(o).motion);
+  o.robot_ready = true;
+  EXPECT_EQ(m.step(o).state, State::running);
+}
+
 TEST(StateMachine, DryRunNeverSetsMotion) {
   StateMachine m(true);
   const Observation o = connected_neutral();

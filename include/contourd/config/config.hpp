@@ -12,6 +12,7 @@
 
 #include "contourd/control/params.hpp"
 #include "contourd/io/asio_robot_link.hpp"
+#include "contourd/io/egm_robot_link.hpp"
 #include "contourd/io/gpiod_sync.hpp"
 #include "contourd/io/iio_tool_sensors.hpp"
 #include "contourd/io/sdl_joystick.hpp"
@@ -43,9 +44,15 @@ struct SensorsConfig : io::IioSensorOptions {
   bool operator==(const SensorsConfig&) const = default;
 };
 
-/// The robot link, plus how far behind the robot may fall before that is a fault.
+/// Which robot interface: the RAPID socket program (protocol v1) or EGM.
+enum class RobotInterface : std::uint8_t { socket, egm };
+
+/// The robot link, plus how far behind the robot may fall before that is a fault. The socket
+/// link's options are the base; `egm` holds EGM's (its host is robot.host, copied by the loader).
 struct RobotConfig : io::RobotLinkOptions {
+  RobotInterface interface = RobotInterface::socket;
   int max_commands_behind = 3;  ///< robot falling further behind is a fault
+  io::EgmLinkOptions egm;
   bool operator==(const RobotConfig&) const = default;
 };
 

@@ -60,6 +60,8 @@ class AsioRobotLink final : public RobotLink {
   const StatusEvent& latest_status() const override;
   const LinkStats& stats() const override;
   const char* last_error() const override;
+  /// From the newest status frame's flags: watchdog, rejected or ok.
+  RobotCondition condition() const override;
 
   /// "address:port" of the robot, e.g. "192.168.125.1:11020" (IPv6 as "[::1]:11020").
   const char* peer() const;

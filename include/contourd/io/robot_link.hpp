@@ -1,7 +1,8 @@
 #pragma once
-// The robot link (protocol v1 over TCP; contourd is the client). Real implementation:
-// asio_robot_link. Every call comes from the cycle thread and is bounded: connecting, reading and
-// writing are non-blocking steps driven by poll(); no call blocks longer than the configured bound.
+// The robot link: protocol v1 over TCP, contourd the client (asio_robot_link), or ABB's EGM over
+// UDP (egm_robot_link). Every call comes from the cycle thread and is bounded: connecting, reading
+// and writing are non-blocking steps driven by poll(); no call blocks longer than the configured
+// bound.
 #include <cstdint>
 
 #include "contourd/protocol/frames.hpp"
@@ -22,9 +23,26 @@ struct LinkStats {
   std::uint64_t connects = 0;               ///< successful connections so far
   std::uint64_t protocol_errors = 0;        ///< bad frames (connection closed on each)
   std::uint64_t send_failures = 0;
+  std::uint64_t messages_lost = 0;      ///< EGM: messages missing from the seqno sequence
+  std::uint64_t foreign_datagrams = 0;  ///< EGM: from an address that is not robot.host
+  std::uint64_t bad_datagrams = 0;      ///< EGM: not a decodable EgmRobot DATA message
 };
 
 enum class SendStatus : std::uint8_t { sent, not_connected, would_block, error };
+
+/// What the robot's newest message says about it, beyond the link being up (the fault monitor
+/// turns each into a latched fault: watchdog and rejected always, the others while running).
+enum class RobotCondition : std::uint8_t {
+  ok,
+  watchdog,       ///< socket: a command timeout stopped motion
+  rejected,       ///< socket: the last command failed the robot's validation
+  egm_stopped,    ///< EGM: mciState ERROR or STOPPED, the controller's EGM session has ended
+  motors_off,     ///< EGM: motorState OFF
+  rapid_stopped,  ///< EGM: rapidExecState STOPPED
+  tracking_lost,  ///< EGM: the measured pose is beyond robot.egm.max_tracking_error_mm of the
+                  ///< reference: the robot no longer converges on what it is told
+  messages_lost,  ///< EGM: seqno jumped by more than robot.egm.max_seqno_gap
+};
 
 struct StatusEvent {
   protocol::StatusFrame frame;
@@ -47,6 +65,8 @@ class RobotLink {
   /// The newest status frame of the current connection (seq 0 / flags 0 before any).
   virtual const StatusEvent& latest_status() const = 0;
   virtual const LinkStats& stats() const = 0;
+  /// The robot's condition according to its newest message (ok before any).
+  virtual RobotCondition condition() const = 0;
   /// Static text of the last connection error or protocol fault ("" if none).
   virtual const char* last_error() const = 0;
 };

@@ -107,6 +107,7 @@ class Cycle {
   void send(Trace& t);
   void record(const Trace& t);
   void log_link_changes();
+  void report_datagrams(const io::LinkStats& ls);
 
   const config::Config& cfg_;
   CycleDevices dev_;
@@ -127,6 +128,9 @@ class Cycle {
   util::Nanos start_ns_ = 0;
   std::uint64_t connects_seen_ = 0;
   std::uint64_t protocol_errors_seen_ = 0;
+  std::uint64_t ignored_datagrams_seen_ = 0;  // foreign + bad, as of the last report
+  std::uint64_t messages_lost_seen_ = 0;
+  util::Nanos datagrams_reported_ns_ = 0;  // at most one report a second
   io::LinkState link_state_seen_ = io::LinkState::disconnected;
   std::uint32_t joystick_generation_ = 0;
   bool reset_button_was_down_ = false;

@@ -23,6 +23,12 @@ enum class Fault : std::uint8_t {
   robot_behind,         ///< robot more than robot.max_commands_behind commands behind
   joystick_lost,        ///< joystick unplugged or replaced
   overrun_streak,       ///< cycle.overrun_fault_streak consecutive overruns
+  egm_stopped,          ///< EGM: the controller's EGM session stopped or failed while running
+  motors_off,           ///< EGM: the robot's motors went off while running
+  rapid_stopped,        ///< EGM: the robot's RAPID program stopped while running
+  tracking_lost,        ///< EGM: the robot is beyond robot.egm.max_tracking_error_mm of its
+                        ///< reference (it no longer converges on it)
+  messages_lost,        ///< EGM: more than robot.egm.max_seqno_gap EgmRobot messages lost at once
 };
 
 const char* to_string(Fault f);

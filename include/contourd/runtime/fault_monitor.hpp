@@ -30,8 +30,10 @@ class FaultMonitor {
   Fault check(const io::SyncEvent& sync, const io::SensorRead& sensors,
               const io::JoystickState& joystick, State state, util::Nanos t_read_ns);
 
-  /// The cycle's command went out at `t_sent_ns`; `overrun`: the cycle took longer than a period.
-  void command_sent(util::Nanos t_sent_ns, bool overrun);
+  /// The cycle began sending its command at `t_send_ns` (a sync stamped before it is an
+  /// overlap; one stamped during the send may be the robot's answer to it); `overrun`: the cycle
+  /// took longer than a period.
+  void command_sent(util::Nanos t_send_ns, bool overrun);
 
  private:
   Fault check_sync(const io::SyncEvent& sync) const;

@@ -30,6 +30,9 @@ struct Observation {
   bool mode_changed = false;
   bool reset_request = false;  ///< reset button or SIGUSR1
   Fault fault = Fault::none;   ///< the first fault detected this cycle, if any
+  /// The robot says it can move (io::RobotCondition::ok): an EGM session that has not started,
+  /// motors off, a tripped watchdog keep `ready` from becoming `running`.
+  bool robot_ready = true;
 };
 
 struct Decision {

@@ -88,6 +88,12 @@ robot:
   reconnect_backoff_max_s: 4
   io_timeout_s: 0.001
   max_commands_behind: 6
+  interface: egm
+  egm:
+    port: 6600
+    timeout_s: 0.2
+    max_seqno_gap: 9
+    max_tracking_error_mm: 30
 sync:
   source: robot
   timeout_s: 0.1

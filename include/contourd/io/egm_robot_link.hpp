@@ -1,0 +1,100 @@
+#pragma once
+// The robot link over ABB's Externally Guided Motion (RobotWare option 689-1): the controller's
+// UdpUc device sends an EgmRobot every \SampleRate ms (4) to robot.egm.port on this PC; each
+// send() answers with one EgmSensor carrying the next planned pose, to the address and port the
+// newest EgmRobot came from. Wire format: protocol/egm.hpp (hand codec, no heap).
+//
+// - A "session" (LinkState::connected) begins with the first valid EgmRobot from robot.host and
+//   ends when none has come for robot.egm.timeout_s; each new session starts the planned pose
+//   from the robot's own (planned.cartesian, else feedBack.cartesian) and counts in connects.
+// - The planned pose is the fixed tool's (EGMActPose \Tool, its TCP at L_mid): each command's
+//   step is applied on the PC by an EgmTargetModel (the socket module's RelTool, with the TCP
+//   offset dz), a STOP holds the robot where its feedback says it is, a frame without MOTION
+//   repeats the planned pose.
+// - latest_status() presents the newest EgmRobot as a status frame: the measured pose (feedBack,
+//   orientation as Euler ZYX), the controller's time stamp as clock_ms, and, since EGM takes
+//   every reference at once and acknowledges none, seq = the last command sent.
+// - Datagrams from any other address, and datagrams that are no EgmRobot DATA message with a
+//   header and a measured pose, are counted (foreign_datagrams, bad_datagrams), named in
+//   last_error() and otherwise ignored; seqno gaps are counted in messages_lost.
+// Every call is bounded, non-blocking but for wait_status()'s ppoll(), and allocation-free after
+// open().
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "contourd/io/opened.hpp"
+#include "contourd/io/robot_link.hpp"
+#include "contourd/protocol/egm.hpp"
+
+namespace contourd::io {
+
+/// `robot.egm.*` in config/contourd.yaml (the host is robot.host).
+struct EgmLinkOptions {
+  std::string host = "192.168.125.1";  ///< the controller: other senders are not the robot
+  std::uint16_t port = protocol::egm::default_port;  ///< UDP port contourd listens on
+  double timeout_s = 0.1;                            ///< no EgmRobot for this long ends a session
+  std::uint32_t max_seqno_gap = 5;      ///< a seqno jump beyond this (4 lost) is messages_lost
+  double max_tracking_error_mm = 50.0;  ///< measured pose this far from the reference:
+                                        ///< tracking_lost
+  bool operator==(const EgmLinkOptions&) const = default;
+};
+
+/// A pose as EGM carries it: base frame (the correction frame), mm, unit quaternion.
+struct EgmPose {
+  protocol::egm::Cartesian pos;
+  protocol::egm::Quaternion orient;
+};
+
+/// The pose arithmetic the link needs, supplied from outside io (the daemon's conventions).
+class EgmTargetModel {
+ public:
+  virtual ~EgmTargetModel() = default;
+  /// The fixed tool's pose after one command's step (ddx, ddy, ddz, dtheta_x, dtheta_y in the
+  /// tool frame about the pivot dz beyond the fixed TCP).
+  virtual EgmPose step(const EgmPose& planned, const protocol::CommandFrame& command) const = 0;
+  /// An orientation as status frames give it: Euler ZYX in degrees, {ez, ey, ex}.
+  virtual std::array<double, 3> euler_zyx_deg(const protocol::egm::Quaternion& q) const = 0;
+};
+
+class EgmRobotLink final : public RobotLink {
+ public:
+  /// Resolves options.host once (numeric, or a name looked up now, IPv4 preferred) and binds a
+  /// UDP socket to options.port on every address of its family. `model` must outlive the link.
+  /// Fails with a message naming the robot.* key (bad host, port in use, ...).
+  static Opened<EgmRobotLink> open(const EgmLinkOptions& options, const EgmTargetModel& model);
+  ~EgmRobotLink() override;
+  EgmRobotLink(const EgmRobotLink&) = delete;
+  EgmRobotLink& operator=(const EgmRobotLink&) = delete;
+
+  /// Reads every datagram waiting (at most a bounded number per call) and ends a session that
+  /// has been silent for timeout_s.
+  void poll(util::Nanos now_ns) override;
+  /// True at once if an EgmRobot arrived since the last call that returned true; otherwise
+  /// waits in ppoll() for one until deadline_ns. Messages are stamped with the kernel's receive
+  /// time.
+  bool wait_status(util::Nanos deadline_ns) override;
+  /// Applies the frame to the planned pose and sends the EgmSensor. not_connected outside a
+  /// session; would_block when the socket refuses it (counted in send_failures).
+  SendStatus send(protocol::CommandFrame frame) override;
+  LinkState state() const override;
+  const StatusEvent& latest_status() const override;
+  const LinkStats& stats() const override;
+  const char* last_error() const override;
+  RobotCondition condition() const override;
+
+  /// The newest EgmRobot as decoded (empty before the first).
+  const protocol::egm::RobotMessage& latest_message() const;
+  /// The planned pose the last send() sent (or the session's start).
+  const EgmPose& planned() const;
+  /// The local UDP port (options.port, or the one the kernel chose for 0).
+  std::uint16_t local_port() const;
+
+ private:
+  struct Impl;
+  explicit EgmRobotLink(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace contourd::io

@@ -1,0 +1,399 @@
+#include "contourd/io/egm_robot_link.hpp"
+
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+#include "stamped_receive.hpp"
+
+namespace contourd::io {
+namespace {
+
+using util::Nanos;
+namespace egm = protocol::egm;
+
+// An EgmRobot with joints, external axes, forces and test signals is a few hundred bytes; a
+// datagram that does not fit is not one (recvmsg truncates it, the decode then fails).
+constexpr std::size_t receive_buffer_bytes = 2048;
+// Datagrams read per poll() at most, so one call stays bounded against a flooding sender.
+constexpr int max_reads_per_poll = 64;
+
+Nanos seconds_ns(double s) { return static_cast<Nanos>(std::llround(s * 1e9)); }
+
+bool same_address(const sockaddr_storage& a, const sockaddr_storage& b) {
+  if (a.ss_family != b.ss_family) return false;
+  if (a.ss_family == AF_INET) {
+    return reinterpret_cast<const sockaddr_in&>(a).sin_addr.s_addr ==
+           reinterpret_cast<const sockaddr_in&>(b).sin_addr.s_addr;
+  }
+  if (a.ss_family == AF_INET6) {
+    return std::memcmp(&reinterpret_cast<const sockaddr_in6&>(a).sin6_addr,
+                       &reinterpret_cast<const sockaddr_in6&>(b).sin6_addr, sizeof(in6_addr)) == 0;
+  }
+  return false;
+}
+
+/// "address:port" into `out` (no heap).
+void format_endpoint(const sockaddr_storage& a, char* out, std::size_t size) {
+  char host[INET6_ADDRSTRLEN] = "?";
+  unsigned port = 0;
+  if (a.ss_family == AF_INET) {
+    const auto& v4 = reinterpret_cast<const sockaddr_in&>(a);
+    inet_ntop(AF_INET, &v4.sin_addr, host, sizeof host);
+    port = ntohs(v4.sin_port);
+    std::snprintf(out, size, "%s:%u", host, port);
+  } else if (a.ss_family == AF_INET6) {
+    const auto& v6 = reinterpret_cast<const sockaddr_in6&>(a);
+    inet_ntop(AF_INET6, &v6.sin6_addr, host, sizeof host);
+    port = ntohs(v6.sin6_port);
+    std::snprintf(out, size, "[%s]:%u", host, port);
+  } else {
+    std::snprintf(out, size, "(address family %d)", static_cast<int>(a.ss_family));
+  }
+}
+
+std::string check_options(const EgmLinkOptions& o) {
+  if (o.host.empty()) {
+    return "robot.host: empty; allowed: a numeric IPv4/IPv6 address or a host name resolvable "
+           "at start-up";
+  }
+  if (!(o.timeout_s > 0.0) || !std::isfinite(o.timeout_s)) {
+    return "robot.egm.timeout_s: " + std::to_string(o.timeout_s) +
+           " s; allowed: a finite number of seconds > 0";
+  }
+  if (o.max_seqno_gap < 1) return "robot.egm.max_seqno_gap: 0; allowed: 1 or more";
+  if (!(o.max_tracking_error_mm > 0.0) || !std::isfinite(o.max_tracking_error_mm)) {
+    return "robot.egm.max_tracking_error_mm: " + std::to_string(o.max_tracking_error_mm) +
+           "; allowed: a finite number of mm > 0";
+  }
+  return {};
+}
+
+/// The robot's address, IPv4 preferred, or "" and `error` set. Once, at start-up: name
+/// resolution has no time bound.
+bool resolve_robot(const std::string& host, sockaddr_storage& out, std::string& error) {
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_DGRAM;
+  hints.ai_flags = AI_ADDRCONFIG;
+  addrinfo* found = nullptr;
+  const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  if (rc != 0 || found == nullptr) {
+    error = "robot.host '" + host + "': cannot resolve (" + gai_strerror(rc) +
+            "); allowed: a numeric IPv4/IPv6 address or a host name resolvable at start-up";
+    return false;
+  }
+  const addrinfo* pick = found;
+  for (const addrinfo* a = found; a != nullptr; a = a->ai_next) {
+    if (a->ai_family == AF_INET) {
+      pick = a;
+      break;
+    }
+  }
+  std::memset(&out, 0, sizeof out);
+  std::memcpy(&out, pick->ai_addr, pick->ai_addrlen);
+  freeaddrinfo(found);
+  return true;
+}
+
+}  // namespace
+
+struct EgmRobotLink::Impl {
+  EgmLinkOptions options;
+  const EgmTargetModel& model;
+  sockaddr_storage robot{};  // robot.host, port ignored
+  int fd = -1;
+  std::uint16_t local_port = 0;
+  Nanos timeout_ns = 0;
+  Nanos opened_ns = 0;
+
+  LinkState link_state = LinkState::disconnected;
+  LinkStats stats{};
+  StatusEvent latest{};
+  egm::RobotMessage message{};
+  RobotCondition robot_condition = RobotCondition::ok;
+  sockaddr_storage reply_to{};  // where the newest EgmRobot came from
+  socklen_t reply_len = 0;
+  std::uint32_t last_seqno = 0;
+  std::uint32_t sensor_seqno = 0;
+  EgmPose planned_pose{};
+  EgmPose measured_pose{};
+  Nanos last_message_ns = 0;
+  std::uint64_t frames_at_last_wait = 0;
+  char error[256] = "";
+  std::array<std::byte, receive_buffer_bytes> buffer{};
+
+  Impl(const EgmLinkOptions& o, const EgmTargetModel& m) : options(o), model(m) {}
+  ~Impl() {
+    if (fd >= 0) ::close(fd);
+  }
+
+  void set_error(const char* format, ...) __attribute__((format(printf, 2, 3))) {
+    va_list args;
+    va_start(args, format);
+    std::vsnprintf(error, sizeof error, format, args);
+    va_end(args);
+  }
+
+  void end_session_if_silent(Nanos now) {
+    if (link_state == LinkState::connected && now - last_message_ns > timeout_ns) {
+      link_state = LinkState::disconnected;
+      set_error("EGM: no EgmRobot from the robot for %.3f s (robot.egm.timeout_s)",
+                options.timeout_s);
+    }
+  }
+
+  void drain(Nanos now) {
+    const std::uint64_t frames_before = stats.status_frames;
+    const bool in_session = link_state == LinkState::connected;
+    for (int i = 0; i < max_reads_per_poll; ++i) {
+      sockaddr_storage from{};
+      socklen_t from_len = 0;
+      const StampedRead r =
+          receive_stamped(fd, buffer.data(), buffer.size(), now, &from, &from_len);
+      if (r.bytes < 0) {
+        if (r.error != EAGAIN && r.error != EWOULDBLOCK) {
+          set_error("EGM: receive on UDP port %u: %s", local_port, strerrordesc_np(r.error));
+        }
+        return;
+      }
+      handle(std::span(buffer.data(), static_cast<std::size_t>(r.bytes)), from, from_len,
+             r.received_ns != 0 ? r.received_ns : now, r.received_ns != 0);
+    }
+    // What queued up before a session began (the controller streams before contourd reads) is
+    // one start, not a burst of syncs: only the newest message counts.
+    if (!in_session && stats.status_frames > frames_before + 1) {
+      stats.status_frames = frames_before + 1;
+    }
+  }
+
+  void handle(std::span<const std::byte> datagram, const sockaddr_storage& from, socklen_t from_len,
+              Nanos t_ns, bool kernel_stamped) {
+    char sender[INET6_ADDRSTRLEN + 16];
+    if (!same_address(from, robot)) {
+      ++stats.foreign_datagrams;
+      format_endpoint(from, sender, sizeof sender);
+      set_error("EGM: datagram from %s ignored: not robot.host '%s'", sender, options.host.c_str());
+      return;
+    }
+    const egm::RobotDecode d = egm::decode_robot(datagram);
+    const char* wrong = nullptr;
+    if (!d.message) {
+      wrong = egm::to_string(d.error);
+    } else if (!d.message->header || !d.message->header->seqno) {
+      wrong = "no header.seqno";
+    } else if (d.message->header->mtype != egm::MessageType::data) {
+      wrong = "header.mtype is not MSGTYPE_DATA";
+    } else if (!d.message->feedback || !d.message->feedback->pos || !d.message->feedback->orient) {
+      wrong = "no feedBack.cartesian pos and orient";
+    }
+    if (wrong != nullptr) {
+      ++stats.bad_datagrams;
+      format_endpoint(from, sender, sizeof sender);
+      set_error("EGM: datagram of %zu bytes from %s is no EgmRobot: %s%s%s", datagram.size(),
+                sender, wrong, d.field[0] != '\0' ? ", field " : "", d.field);
+      return;
+    }
+    accept(*d.message, from, from_len, t_ns, kernel_stamped);
+  }
+
+  void accept(const egm::RobotMessage& m, const sockaddr_storage& from, socklen_t from_len,
+              Nanos t_ns, bool kernel_stamped) {
+    const std::uint32_t seqno = *m.header->seqno;
+    bool gap_beyond_limit = false;
+    if (link_state != LinkState::connected) {
+      link_state = LinkState::connected;
+      ++stats.connects;
+      // The session starts from the robot's own reference: where EGM holds it now.
+      const bool has_planned = m.planned && m.planned->pos && m.planned->orient;
+      planned_pose = has_planned ? EgmPose{*m.planned->pos, *m.planned->orient}
+                                 : EgmPose{*m.feedback->pos, *m.feedback->orient};
+      sensor_seqno = 0;
+      stats.last_sent_seq = 0;
+      error[0] = '\0';
+    } else {
+      const std::uint32_t step = seqno - last_seqno;  // modulo 2^32
+      if (step == 0) {
+        ++stats.seq_echoes;
+      } else if (step > 0x80000000u) {
+        ++stats.seq_echoes;  // older than the newest: a reordered datagram, not newer news
+        return;
+      } else if (step > 1) {
+        ++stats.seq_gaps;
+        stats.messages_lost += step - 1;
+        gap_beyond_limit = step > options.max_seqno_gap;
+      }
+    }
+    last_seqno = seqno;
+    measured_pose = EgmPose{*m.feedback->pos, *m.feedback->orient};
+    message = m;
+    reply_to = from;
+    reply_len = from_len;
+    last_message_ns = t_ns;
+    ++stats.status_frames;
+    if (kernel_stamped) ++stats.kernel_stamped_frames;
+    stats.last_status_seq = stats.last_sent_seq;  // EGM takes every reference at once
+    stats.commands_behind = 0;
+
+    protocol::StatusFrame f;
+    f.seq = stats.last_sent_seq;
+    f.x_mm = static_cast<float>(measured_pose.pos.x);
+    f.y_mm = static_cast<float>(measured_pose.pos.y);
+    f.z_mm = static_cast<float>(measured_pose.pos.z);
+    const std::array<double, 3> e = model.euler_zyx_deg(measured_pose.orient);
+    f.ez_deg = static_cast<float>(e[0]);
+    f.ey_deg = static_cast<float>(e[1]);
+    f.ex_deg = static_cast<float>(e[2]);
+    const bool running = m.mci_state == egm::MciState::running;
+    f.flags = running ? protocol::status_moving : 0u;
+    f.clock_ms = m.header->tm_ms.value_or(0);
+    latest = StatusEvent{f, t_ns};
+    robot_condition = judge(m, gap_beyond_limit);
+  }
+
+  RobotCondition judge(const egm::RobotMessage& m, bool gap_beyond_limit) const {
+    if (m.motor_state == egm::MotorState::off) return RobotCondition::motors_off;
+    if (m.rapid_exec_state == egm::RapidExecState::stopped) return RobotCondition::rapid_stopped;
+    if (m.mci_state == egm::MciState::error || m.mci_state == egm::MciState::stopped) {
+      return RobotCondition::egm_stopped;
+    }
+    if (gap_beyond_limit) return RobotCondition::messages_lost;
+    const double dx = measured_pose.pos.x - planned_pose.pos.x;
+    const double dy = measured_pose.pos.y - planned_pose.pos.y;
+    const double dz = measured_pose.pos.z - planned_pose.pos.z;
+    if (std::sqrt(dx * dx + dy * dy + dz * dz) > options.max_tracking_error_mm) {
+      return RobotCondition::tracking_lost;
+    }
+    return RobotCondition::ok;
+  }
+};
+
+Opened<EgmRobotLink> EgmRobotLink::open(const EgmLinkOptions& options,
+                                        const EgmTargetModel& model) {
+  if (std::string e = check_options(options); !e.empty()) {
+    return Opened<EgmRobotLink>::failure(std::move(e));
+  }
+  auto impl = std::make_unique<Impl>(options, model);
+  std::string error;
+  if (!resolve_robot(options.host, impl->robot, error)) {
+    return Opened<EgmRobotLink>::failure(std::move(error));
+  }
+  const int family = impl->robot.ss_family;
+  impl->fd = ::socket(family, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (impl->fd < 0) {
+    return Opened<EgmRobotLink>::failure(std::string("robot.egm: cannot open a UDP socket: ") +
+                                         strerrordesc_np(errno));
+  }
+  sockaddr_storage local{};
+  socklen_t local_len = 0;
+  if (family == AF_INET) {
+    auto& v4 = reinterpret_cast<sockaddr_in&>(local);
+    v4.sin_family = AF_INET;
+    v4.sin_addr.s_addr = htonl(INADDR_ANY);
+    v4.sin_port = htons(options.port);
+    local_len = sizeof(sockaddr_in);
+  } else {
+    auto& v6 = reinterpret_cast<sockaddr_in6&>(local);
+    v6.sin6_family = AF_INET6;
+    v6.sin6_addr = in6addr_any;
+    v6.sin6_port = htons(options.port);
+    local_len = sizeof(sockaddr_in6);
+  }
+  if (::bind(impl->fd, reinterpret_cast<sockaddr*>(&local), local_len) != 0) {
+    return Opened<EgmRobotLink>::failure(
+        "robot.egm.port: cannot listen on UDP port " + std::to_string(options.port) + ": " +
+        strerrordesc_np(errno) +
+        "; allowed: a free port 1..65535 (the UdpUc device's remote "
+        "port in the controller's SIO.cfg)");
+  }
+  socklen_t len = sizeof local;
+  ::getsockname(impl->fd, reinterpret_cast<sockaddr*>(&local), &len);
+  impl->local_port = ntohs(family == AF_INET ? reinterpret_cast<sockaddr_in&>(local).sin_port
+                                             : reinterpret_cast<sockaddr_in6&>(local).sin6_port);
+  enable_receive_timestamps(impl->fd);  // without stamps, messages carry their read time
+  impl->timeout_ns = seconds_ns(options.timeout_s);
+  impl->opened_ns = util::monotonic_now_ns();
+  return Opened<EgmRobotLink>::device(
+      std::unique_ptr<EgmRobotLink>(new EgmRobotLink(std::move(impl))));
+}
+
+EgmRobotLink::EgmRobotLink(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+EgmRobotLink::~EgmRobotLink() = default;
+
+void EgmRobotLink::poll(Nanos now_ns) {
+  impl_->drain(now_ns);
+  impl_->end_session_if_silent(now_ns);
+}
+
+bool EgmRobotLink::wait_status(Nanos deadline_ns) {
+  Impl& s = *impl_;
+  for (;;) {
+    const Nanos now = util::monotonic_now_ns();
+    s.drain(now);
+    if (s.stats.status_frames != s.frames_at_last_wait) {
+      s.frames_at_last_wait = s.stats.status_frames;
+      return true;
+    }
+    s.end_session_if_silent(now);
+    if (now >= deadline_ns) return false;
+    const Nanos wait = deadline_ns - now;
+    const timespec ts{static_cast<time_t>(wait / 1'000'000'000),
+                      static_cast<long>(wait % 1'000'000'000)};
+    pollfd p{s.fd, POLLIN, 0};
+    if (::ppoll(&p, 1, &ts, nullptr) < 0 && errno != EINTR) {
+      s.set_error("EGM: ppoll on UDP port %u: %s", s.local_port, strerrordesc_np(errno));
+      return false;
+    }
+  }
+}
+
+SendStatus EgmRobotLink::send(protocol::CommandFrame frame) {
+  Impl& s = *impl_;
+  if (s.link_state != LinkState::connected) return SendStatus::not_connected;
+  if (frame.flags & protocol::flag_stop) {
+    s.planned_pose = s.measured_pose;  // stop where the robot is, not where it was told to go
+  } else if (frame.flags & protocol::flag_motion) {
+    s.planned_pose = s.model.step(s.planned_pose, frame);
+  }
+  egm::SensorMessage m;
+  m.seqno = s.sensor_seqno + 1;
+  m.tm_ms = static_cast<std::uint32_t>((util::monotonic_now_ns() - s.opened_ns) / 1'000'000);
+  m.pos = s.planned_pose.pos;
+  m.orient = s.planned_pose.orient;
+  std::array<std::byte, egm::sensor_message_max_size> out{};
+  const std::size_t n = egm::encode_sensor(m, out);
+  const ssize_t sent = ::sendto(s.fd, out.data(), n, MSG_DONTWAIT,
+                                reinterpret_cast<const sockaddr*>(&s.reply_to), s.reply_len);
+  if (sent != static_cast<ssize_t>(n)) {
+    ++s.stats.send_failures;
+    const int e = errno;
+    if (sent < 0 && (e == EAGAIN || e == EWOULDBLOCK || e == ENOBUFS)) {
+      return SendStatus::would_block;
+    }
+    s.set_error("EGM: send to the robot: %s", sent < 0 ? strerrordesc_np(e) : "short datagram");
+    return SendStatus::error;
+  }
+  s.sensor_seqno = m.seqno;
+  s.stats.last_sent_seq = m.seqno;
+  return SendStatus::sent;
+}
+
+LinkState EgmRobotLink::state() const { return impl_->link_state; }
+const StatusEvent& EgmRobotLink::latest_status() const { return impl_->latest; }
+const LinkStats& EgmRobotLink::stats() const { return impl_->stats; }
+const char* EgmRobotLink::last_error() const { return impl_->error; }
+RobotCondition EgmRobotLink::condition() const { return impl_->robot_condition; }
+const protocol::egm::RobotMessage& EgmRobotLink::latest_message() const { return impl_->message; }
+const EgmPose& EgmRobotLink::planned() const { return impl_->planned_pose; }
+std::uint16_t EgmRobotLink::local_port() const { return impl_->local_port; }
+
+}  // namespace contourd::io

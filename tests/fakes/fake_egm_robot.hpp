@@ -1,0 +1,101 @@
+#pragma once
+// FakeEgmRobot: a scripted stand-in for an IRC5's EGM UdpUc device in tests. A real UDP socket
+// on a loopback address (127.0.0.1 by default; another 127.x address plays a sender that is not
+// the robot), served by its own thread: it sends EgmRobot messages (libprotobuf, the code
+// generated from src/protocol/egm.proto: the codec under test is not used here) to the daemon's
+// port, on demand or every period, and records every EgmSensor that comes back.
+//
+// The robot it plays moves ideally: with follow() on, each EgmSensor's planned pose becomes the
+// next message's feedback and planned pose.
+//
+//   contourd::fakes::FakeEgmRobot robot;
+//   robot.set_target_port(link.local_port());
+//   robot.stream_every(std::chrono::milliseconds(4));
+//   ...
+//   ASSERT_TRUE(robot.wait_for_replies(3, std::chrono::seconds(1)));
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "contourd/util/time.hpp"
+#include "egm.pb.h"
+
+namespace contourd::fakes {
+
+struct ReceivedSensor {
+  abb::egm::EgmSensor message;
+  bool decoded = false;  ///< false: libprotobuf refused the datagram
+  util::Nanos t_ns = 0;  ///< CLOCK_MONOTONIC time it was read
+};
+
+class FakeEgmRobot {
+ public:
+  using Millis = std::chrono::milliseconds;
+
+  /// Binds `address` (a loopback IPv4 address) with an ephemeral port.
+  explicit FakeEgmRobot(const std::string& address = "127.0.0.1");
+  ~FakeEgmRobot();
+  FakeEgmRobot(const FakeEgmRobot&) = delete;
+  FakeEgmRobot& operator=(const FakeEgmRobot&) = delete;
+
+  std::uint16_t port() const { return port_; }
+  /// Where messages go: 127.0.0.1:port (the link under test).
+  void set_target_port(std::uint16_t port);
+
+  /// The message template: every sent message is it with header.seqno (counting up from 1 unless
+  /// set_next_seqno), header.tm (ms since construction) and, with follow(), the poses filled in.
+  /// The default: DATA, feedback and planned at (800, 0, 1000) mm pointing down (0, 0, 1, 0),
+  /// motors on, EGM running, RAPID running, convergence met.
+  void edit_template(const std::function<void(abb::egm::EgmRobot&)>& edit);
+  void set_next_seqno(std::uint32_t seqno);
+  /// Each EgmSensor's planned pose becomes the next message's feedback and planned pose.
+  void follow(bool on);
+
+  /// One message from the template now.
+  void send_now();
+  /// Raw bytes now (garbage, truncated messages).
+  void send_raw(const std::string& bytes);
+  /// A message from the template every period, until stop_streaming(). A late send is not made
+  /// up for (no bursts). paced_by_replies: the next message waits (up to 1 s) for the answer to
+  /// the previous one, so that a busy machine slows the exchange instead of bunching it.
+  void stream_every(Millis period, bool paced_by_replies = false);
+  void stop_streaming();
+
+  std::vector<ReceivedSensor> replies() const;
+  std::size_t reply_count() const;
+  bool wait_for_replies(std::size_t n, Millis timeout) const;
+  /// Messages sent so far.
+  std::uint64_t sent() const;
+
+ private:
+  void serve();
+  void send_locked();  // with mutex_ held
+
+  int fd_ = -1;
+  std::uint16_t port_ = 0;
+  util::Nanos start_ns_ = 0;
+
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  std::uint16_t target_port_ = 0;
+  abb::egm::EgmRobot template_;
+  std::uint32_t next_seqno_ = 1;
+  bool follow_ = false;
+  util::Nanos period_ns_ = 0;  // 0: not streaming
+  util::Nanos next_send_ns_ = 0;
+  bool paced_by_replies_ = false;
+  bool awaiting_reply_ = false;  // paced: a message sent and not answered yet
+  util::Nanos last_send_ns_ = 0;
+  std::uint64_t sent_ = 0;
+  std::vector<ReceivedSensor> replies_;
+  bool stop_ = false;
+  int wake_[2] = {-1, -1};  // a pipe that wakes the server thread
+  std::thread thread_;
+};
+
+}  // namespace contourd::fakes
