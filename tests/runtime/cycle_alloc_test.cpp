@@ -1,5 +1,6 @@
 // The cycle allocates nothing after start-up: 1,000 cycles against real devices' code paths
-// (IIO sensors on a file fake, the Asio link to a fake robot over TCP, a GPIO-like sync) with
+// (IIO sensors on a file fake, the Asio link to a fake robot over TCP or the EGM link to a fake
+// EGM robot over UDP, a GPIO-like sync) with
 // every heap call counted (allocation_counter.hpp: malloc, calloc, realloc, the aligned forms,
 // free, and operator new through them). Only the cycle's thread is counted: the fake robot and
 // the telemetry writer run on threads of their own and may allocate as they like.
@@ -21,6 +22,11 @@ namespace contourd::runtime {
 namespace {
 
 using CycleAllocation = CycleRig;
+
+class CycleAllocationEgm : public CycleRig {
+ protected:
+  CycleAllocationEgm() : CycleRig(config::RobotInterface::egm) {}
+};
 
 /// Keeps the compiler from proving a pointer unused and removing the heap call.
 void escape(void* p) { asm volatile("" : : "g"(p) : "memory"); }
@@ -99,6 +105,32 @@ TEST_F(CycleAllocation, ThousandCyclesAllocateNothing) {
   EXPECT_EQ(frees, 0u);
   EXPECT_EQ(cycle_->state(), State::running) << to_string(cycle_->latched_fault());
   EXPECT_GE(cycle_->stats().commands_sent, 1000u);
+}
+
+TEST_F(CycleAllocationEgm, ThousandCyclesWithTheEgmLinkAllocateNothing) {
+  // The EgmRobot before each edge comes from the fake (its thread is not counted); the cycle
+  // decodes it, moves the planned pose and encodes the EgmSensor.
+  reach_running();
+  TelemetryWriter writer(telemetry_, "");
+  for (int i = 0; i < 20; ++i) {
+    egm_robot_->send_now();
+    sync_.pulse();
+    cycle_->run_once();
+  }
+  allocations = frees = 0;
+  for (int i = 0; i < 1000; ++i) {
+    tree_.set_raw(0, 0, 1500 + (i % 50));
+    egm_robot_->send_now();
+    sync_.pulse();
+    counting = true;
+    cycle_->run_once();
+    counting = false;
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(frees, 0u);
+  EXPECT_EQ(cycle_->state(), State::running) << to_string(cycle_->latched_fault());
+  EXPECT_GE(cycle_->stats().commands_sent, 1000u);
+  EXPECT_TRUE(egm_robot_->wait_for_replies(1000, 5s));
 }
 
 }  // namespace
