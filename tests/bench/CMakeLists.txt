@@ -16,7 +16,10 @@ if(CONTOURD_BUILD_BENCH)
   target_link_libraries(control_cycle_count PRIVATE contourd_control)
   add_executable(paced_robot paced_robot.cpp)
   target_link_libraries(paced_robot PRIVATE contourd_protocol contourd_util)
-  set_target_properties(control_cycle_count paced_robot PROPERTIES
+  # The EGM robot's side, in libprotobuf (not contourd's codec).
+  add_executable(paced_egm_robot paced_egm_robot.cpp)
+  target_link_libraries(paced_egm_robot PRIVATE contourd_protocol_egm_pb contourd_util)
+  set_target_properties(control_cycle_count paced_robot paced_egm_robot PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   # Preloaded into contourd by the bench: heap calls per thread, read while it runs.
   add_library(contourd_alloc_count MODULE alloc_count_shim.cpp)

@@ -24,10 +24,11 @@ def write_sysfs_tree(root):
 
 def daemon_yaml(*, period_s, sync_delay_s, sync_source, port, sysfs_root, csv_path,
                 realtime=True, priority=80, mode="shared", queue_capacity=16384,
-                cpu_dma_latency_us=-1):
+                cpu_dma_latency_us=-1, egm_port=None):
     """A complete configuration. Stick in neutral with the button released: the cycle runs the
     whole control law (state running) without tangential motion, so a long run never reaches the
-    workspace box."""
+    workspace box. egm_port: robot.interface egm, listening there (else the socket interface on
+    `port`)."""
     axes = []
     for axis, unit in (("dz", "mm"), ("theta_x", "deg"), ("theta_y", "deg")):
         axes.append(f"""  {axis}:
@@ -40,6 +41,8 @@ def daemon_yaml(*, period_s, sync_delay_s, sync_source, port, sysfs_root, csv_pa
     output_limit_{unit}: 2.0
 """)
     rt = "true" if realtime else "false"
+    egm = (f"  interface: egm\n  egm: {{port: {egm_port}, timeout_s: 0.5}}\n"
+           if egm_port is not None else "")
     return f"""cycle:
   period_s: {period_s}
   sync_delay_s: {sync_delay_s}
@@ -74,7 +77,7 @@ robot:
   connect_timeout_s: 0.5
   reconnect_backoff_max_s: 0.2
   max_commands_behind: 3
-sync:
+{egm}sync:
   source: {sync_source}
   timeout_s: {max(1.0, 10 * period_s)}
 telemetry:

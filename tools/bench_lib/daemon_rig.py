@@ -107,11 +107,12 @@ def parse_strace_summary(text):
 
 def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, cycles, config_for,
         robot="paced", robot_fifo_priority=None, external_port=None, strace=False,
-        daemon_args=(), note="", count_heap=False, window=None):
+        daemon_args=(), note="", count_heap=False, window=None, egm_port=None):
     """Runs contourd until `cycles` cycles after the warm-up are in its CSV, then stops it.
 
     config_for(port, csv_path) -> YAML text. robot: "paced" (status frames every period: the
-    sync), "echo" (one status per command) or None (external_port is already listening).
+    sync), "echo" (one status per command), "egm" (paced_egm_robot: an EgmRobot every period to
+    egm_port, where the daemon listens) or None (external_port is already listening).
     count_heap: preload the heap-counting shim and read its table at both ends of the window.
     window: an object whose start(pid) and stop() are called at the measured window's ends (the
     kernel trace of wake_trace)."""
@@ -129,9 +130,13 @@ def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, cycles, 
     robot_p = None
     port = external_port
     if robot is not None:
-        argv = [os.path.join(bin_dir, "paced_robot"), "--record", record_path,
-                "--accept-timeout-s", "20"]
-        argv += ["--echo"] if robot == "echo" else ["--period-ms", f"{period_s * 1e3:g}"]
+        if robot == "egm":
+            argv = [os.path.join(bin_dir, "paced_egm_robot"), "--record", record_path,
+                    "--target-port", str(egm_port), "--period-ms", f"{period_s * 1e3:g}"]
+        else:
+            argv = [os.path.join(bin_dir, "paced_robot"), "--record", record_path,
+                    "--accept-timeout-s", "20"]
+            argv += ["--echo"] if robot == "echo" else ["--period-ms", f"{period_s * 1e3:g}"]
         if robot_fifo_priority is not None:
             argv = ["chrt", "-f", str(robot_fifo_priority)] + argv
         robot_p = log.popen(part, argv, note=f"{note}: robot stand-in".strip(": "),
@@ -231,7 +236,7 @@ def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, cycles, 
         "sample_first": first,
         "sample_last": last,
     }
-    if robot == "paced" and os.path.exists(record_path):
+    if robot in ("paced", "egm") and os.path.exists(record_path):
         result["robot_round_trip_us"] = _robot_side(record_path, measured, sync_delay_s)
     if strace and os.path.exists(strace_path):
         result["strace_calls"] = parse_strace_summary(open(strace_path).read())

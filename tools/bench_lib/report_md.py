@@ -6,7 +6,8 @@ def _cell(value):
     return " ".join(str(value).split()).replace("|", "\\|")
 
 
-SOURCE_NAMES = {"robot": "robot status frame (paced stand-in)", "timer": "timer",
+SOURCE_NAMES = {"robot": "robot status frame (paced stand-in, socket interface)",
+                "timer": "timer", "egm": "EgmRobot message (paced EGM stand-in, EGM interface)",
                 "cell_fast": "virtual cell, fast preset"}
 
 

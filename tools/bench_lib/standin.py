@@ -1,5 +1,7 @@
-"""A daemon run against the stand-ins: paced_robot and a sysfs-like tree of constant readings."""
+"""A daemon run against the stand-ins: paced_robot (protocol v1) or paced_egm_robot (EGM) and a
+sysfs-like tree of constant readings."""
 import os
+import socket
 
 from . import daemon_config, daemon_rig
 
@@ -7,24 +9,41 @@ ROBOT_FIFO_PRIORITY = 70  # below the daemon's 80: the stand-in never delays the
 
 
 def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, sync_source, cycles,
-        robot_fifo, strace=False, note="", cpu_dma_latency_us=-1, count_heap=False, window=None):
+        robot_fifo, strace=False, note="", cpu_dma_latency_us=-1, count_heap=False, window=None,
+        interface="socket"):
     """The daemon always asks for SCHED_FIFO 80 and locked memory (and warns when refused);
-    robot_fifo: run the stand-in SCHED_FIFO too (when this user may)."""
+    robot_fifo: run the stand-in SCHED_FIFO too (when this user may). interface "egm": the daemon
+    listens for paced_egm_robot's EgmRobot messages (sync_source robot: each is the sync)."""
     sysfs = os.path.join(workdir, "sysfs")
     daemon_config.write_sysfs_tree(sysfs)
+
+    egm_port = free_udp_port() if interface == "egm" else None
 
     def config_for(port, csv_path):
         return daemon_config.daemon_yaml(period_s=period_s, sync_delay_s=sync_delay_s,
                                          sync_source=sync_source, port=port, sysfs_root=sysfs,
                                          csv_path=csv_path, realtime=True,
-                                         cpu_dma_latency_us=cpu_dma_latency_us)
+                                         cpu_dma_latency_us=cpu_dma_latency_us,
+                                         egm_port=egm_port)
+
+    if interface == "egm":
+        robot = "egm"
+    else:
+        robot = "paced" if sync_source == "robot" else "echo"
 
     return daemon_rig.run(log, part, build_dir, workdir, name=name, period_s=period_s,
                           sync_delay_s=sync_delay_s, cycles=cycles, config_for=config_for,
-                          robot="paced" if sync_source == "robot" else "echo",
+                          robot=robot, egm_port=egm_port,
                           robot_fifo_priority=ROBOT_FIFO_PRIORITY if robot_fifo else None,
                           strace=strace, note=note, count_heap=count_heap,
                           window=window)
+
+
+def free_udp_port():
+    """A UDP port on 127.0.0.1 free a moment ago (the kernel's choice for port 0)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 
 
 def run_summary(result):

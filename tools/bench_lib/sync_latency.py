@@ -1,6 +1,7 @@
 """Part 3: from the sync event to the command frame written on the socket, the configured delay
 excluded (the CSV's sync_to_send_us), at 4 ms: the robot's status frames as the sync (paced
-stand-in), the timer, and the virtual cell's low-latency preset when it is built. With the
+stand-in), the timer, EGM (each EgmRobot of the paced EGM stand-in is the sync; kernel receive
+time to the EgmSensor's sendto), and the virtual cell's fast preset when it is built. With the
 per-stage breakdown of the cycle and, against the paced stand-in, the same interval seen from
 the robot's side of the socket."""
 import os
@@ -35,12 +36,15 @@ def measure(log, repo, build_dir, workdir, quick, robot_fifo, runs_out):
     cycles = 1000 if quick else 10000
     period_s, delay_s = cell_rig.preset_timing(repo, "low_latency")
     sources = {}
-    for source in ("robot", "timer"):
+    # (name, sync source, robot interface)
+    for source, sync_source, interface in (("robot", "robot", "socket"), ("timer", "timer", "socket"),
+                                           ("egm", "robot", "egm")):
         r = standin.run(log, "sync_to_command", build_dir,
                         os.path.join(workdir, f"contourd-{source}-4ms"),
                         name=f"contourd {source} sync {period_s * 1e3:g} ms",
-                        period_s=period_s, sync_delay_s=delay_s, sync_source=source,
-                        cycles=cycles, robot_fifo=robot_fifo, note=f"{source} sync")
+                        period_s=period_s, sync_delay_s=delay_s, sync_source=sync_source,
+                        cycles=cycles, robot_fifo=robot_fifo, note=f"{source} sync",
+                        interface=interface)
         runs_out[f"{source}_4ms"] = r
         sources[source] = _latency(r)
     cell = cell_binary(build_dir)
