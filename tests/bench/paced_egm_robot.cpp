@@ -30,14 +30,15 @@
 
 #include "contourd/util/time.hpp"
 #include "egm.pb.h"
+#include "stand_in_cli.hpp"
 
 namespace {
 
 using contourd::util::monotonic_now_ns;
 using contourd::util::Nanos;
 
-volatile std::sig_atomic_t stop_requested = 0;
-void on_stop_signal(int) { stop_requested = 1; }
+using contourd::bench::parse_positive;
+using contourd::bench::stop_requested;
 
 struct Record {
   std::uint32_t seqno = 0;
@@ -52,12 +53,6 @@ int usage(const std::string& why) {
                "[--run-s S]\n",
                why.c_str());
   return 2;
-}
-
-bool parse_positive(const char* text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text, &end);
-  return end != text && *end == '\0' && out > 0.0 && out < 1e6;
 }
 
 int fail(const char* what) {
@@ -91,11 +86,7 @@ int main(int argc, char** argv) {
   }
   if (target_port == 0 || period_ms == 0) return usage("--target-port and --period-ms are needed");
 
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  contourd::bench::stop_on_signals();
 
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0) return fail("socket");

@@ -35,6 +35,7 @@
 
 #include "contourd/protocol/frames.hpp"
 #include "contourd/util/time.hpp"
+#include "stand_in_cli.hpp"
 
 namespace {
 
@@ -42,8 +43,8 @@ using contourd::util::monotonic_now_ns;
 using contourd::util::Nanos;
 namespace protocol = contourd::protocol;
 
-volatile std::sig_atomic_t stop_requested = 0;
-void on_stop_signal(int) { stop_requested = 1; }
+using contourd::bench::parse_positive;
+using contourd::bench::stop_requested;
 
 struct Options {
   double period_ms = 0.0;  ///< 0: echo mode
@@ -65,12 +66,6 @@ int usage(const std::string& why) {
                "[--accept-timeout-s S]\n",
                why.c_str());
   return 2;
-}
-
-bool parse_positive(const char* text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text, &end);
-  return end != text && *end == '\0' && out > 0.0 && out < 1e6;
 }
 
 // Says which socket call failed and why; exit status 1 for main().
@@ -223,11 +218,7 @@ int main(int argc, char** argv) {
   }
   if (o.echo == (o.period_ms > 0.0)) return usage("choose one of --period-ms P and --echo");
 
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  contourd::bench::stop_on_signals();
 
   const int listener = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (listener < 0) return fail("socket");

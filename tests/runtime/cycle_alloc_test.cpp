@@ -9,6 +9,7 @@
 #include "allocation_counter.hpp"
 
 #include <cstdlib>
+#include <functional>
 #include <memory>
 
 #include "contourd/runtime/telemetry_writer.hpp"
@@ -21,11 +22,33 @@ using contourd::fakes::heap::frees;
 namespace contourd::runtime {
 namespace {
 
-using CycleAllocation = CycleRig;
-
-class CycleAllocationEgm : public CycleRig {
+class CycleAllocation : public CycleRig {
  protected:
-  CycleAllocationEgm() : CycleRig(config::RobotInterface::egm) {}
+  explicit CycleAllocation(config::RobotInterface i = config::RobotInterface::socket)
+      : CycleRig(i) {}
+
+  /// 1,000 counted cycles (`before_each`, not counted, ahead of each edge); the sensors move,
+  /// so every cycle does real work.
+  void expect_thousand_cycles_allocate_nothing(const std::function<void()>& before_each) {
+    allocations = frees = 0;
+    for (int i = 0; i < 1000; ++i) {
+      tree_.set_raw(0, 0, 1500 + (i % 50));
+      before_each();
+      sync_.pulse();
+      counting = true;
+      cycle_->run_once();
+      counting = false;
+    }
+    EXPECT_EQ(allocations, 0u);
+    EXPECT_EQ(frees, 0u);
+    EXPECT_EQ(cycle_->state(), State::running) << to_string(cycle_->latched_fault());
+    EXPECT_GE(cycle_->stats().commands_sent, 1000u);
+  }
+};
+
+class CycleAllocationEgm : public CycleAllocation {
+ protected:
+  CycleAllocationEgm() : CycleAllocation(config::RobotInterface::egm) {}
 };
 
 /// Keeps the compiler from proving a pointer unused and removing the heap call.
@@ -92,19 +115,7 @@ TEST_F(CycleAllocation, ThousandCyclesAllocateNothing) {
     cycle_->run_once();
   }
 
-  // The sensors move, so every cycle does real work.
-  allocations = frees = 0;
-  for (int i = 0; i < 1000; ++i) {
-    tree_.set_raw(0, 0, 1500 + (i % 50));
-    sync_.pulse();
-    counting = true;
-    cycle_->run_once();
-    counting = false;
-  }
-  EXPECT_EQ(allocations, 0u);
-  EXPECT_EQ(frees, 0u);
-  EXPECT_EQ(cycle_->state(), State::running) << to_string(cycle_->latched_fault());
-  EXPECT_GE(cycle_->stats().commands_sent, 1000u);
+  expect_thousand_cycles_allocate_nothing([] {});
 }
 
 TEST_F(CycleAllocationEgm, ThousandCyclesWithTheEgmLinkAllocateNothing) {
@@ -117,19 +128,7 @@ TEST_F(CycleAllocationEgm, ThousandCyclesWithTheEgmLinkAllocateNothing) {
     sync_.pulse();
     cycle_->run_once();
   }
-  allocations = frees = 0;
-  for (int i = 0; i < 1000; ++i) {
-    tree_.set_raw(0, 0, 1500 + (i % 50));
-    egm_robot_->send_now();
-    sync_.pulse();
-    counting = true;
-    cycle_->run_once();
-    counting = false;
-  }
-  EXPECT_EQ(allocations, 0u);
-  EXPECT_EQ(frees, 0u);
-  EXPECT_EQ(cycle_->state(), State::running) << to_string(cycle_->latched_fault());
-  EXPECT_GE(cycle_->stats().commands_sent, 1000u);
+  expect_thousand_cycles_allocate_nothing([&] { egm_robot_->send_now(); });
   EXPECT_TRUE(egm_robot_->wait_for_replies(1000, 5s));
 }
 

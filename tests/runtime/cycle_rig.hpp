@@ -119,6 +119,24 @@ class CycleRig : public ::testing::Test {
     ASSERT_GT(link_->stats().status_frames, 0u) << "the fake robot never answered this link";
   }
 
+  /// The detecting cycle's record and the log for a fault that has just latched: the fault named
+  /// in the row and in one log line, no MOTION, no speed.
+  void expect_fault_recorded(Fault expected, const TelemetryRecord& r) {
+    ASSERT_EQ(cycle_->state(), State::fault) << "no fault latched";
+    EXPECT_EQ(cycle_->latched_fault(), expected)
+        << to_string(cycle_->latched_fault()) << " instead of " << to_string(expected);
+    EXPECT_EQ(r.fault, expected) << "telemetry row marked";
+    EXPECT_EQ(r.state, State::fault);
+    EXPECT_FALSE(r.motion) << "no MOTION in the detecting cycle";
+    EXPECT_EQ(r.speed_mm_s, 0.0);
+    bool logged = false;
+    for (const std::string& line : logs()) {
+      logged |= line.find("fault latched") != std::string::npos &&
+                line.find(to_string(expected)) != std::string::npos;
+    }
+    EXPECT_TRUE(logged) << "one log line names the cause";
+  }
+
   std::vector<std::string> logs() {
     std::vector<std::string> out;
     LogEvent e;

@@ -40,18 +40,8 @@ class EgmFaultInjection : public CycleRig {
     inject();
     TelemetryRecord r;
     for (int i = 0; i < max_cycles && cycle_->state() != State::fault; ++i) r = pulse_cycle();
-    ASSERT_EQ(cycle_->state(), State::fault) << "no fault latched";
-    EXPECT_EQ(cycle_->latched_fault(), expected)
-        << to_string(cycle_->latched_fault()) << " instead of " << to_string(expected);
-    EXPECT_EQ(r.fault, expected) << "telemetry row marked";
-    EXPECT_FALSE(r.motion) << "no MOTION in the detecting cycle";
-    EXPECT_EQ(r.speed_mm_s, 0.0);
-    bool logged = false;
-    for (const std::string& line : logs()) {
-      logged |= line.find("fault latched") != std::string::npos &&
-                line.find(to_string(expected)) != std::string::npos;
-    }
-    EXPECT_TRUE(logged) << "one log line names the cause";
+    expect_fault_recorded(expected, r);
+    if (HasFatalFailure()) return;
     // Latched: more cycles do not clear it, and the reference stays at the feedback.
     for (int i = 0; i < 3; ++i) {
       const TelemetryRecord after = pulse_cycle();

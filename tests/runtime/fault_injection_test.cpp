@@ -32,19 +32,8 @@ class FaultInjection : public CycleRig {
   }
 
   void check_latched(Fault expected, const TelemetryRecord& r, bool link_up) {
-    ASSERT_EQ(cycle_->state(), State::fault) << "no fault latched";
-    EXPECT_EQ(cycle_->latched_fault(), expected)
-        << to_string(cycle_->latched_fault()) << " instead of " << to_string(expected);
-    EXPECT_EQ(r.fault, expected) << "telemetry row marked";
-    EXPECT_EQ(r.state, State::fault);
-    EXPECT_FALSE(r.motion) << "no MOTION in the detecting cycle";
-    EXPECT_EQ(r.speed_mm_s, 0.0);
-    bool logged = false;
-    for (const std::string& line : logs()) {
-      logged |= line.find("fault latched") != std::string::npos &&
-                line.find(to_string(expected)) != std::string::npos;
-    }
-    EXPECT_TRUE(logged) << "one log line names the cause";
+    expect_fault_recorded(expected, r);
+    if (HasFatalFailure()) return;
     if (link_up) {
       std::this_thread::sleep_for(30ms);
       const auto cmds = robot_.commands();
