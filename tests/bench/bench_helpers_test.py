@@ -156,6 +156,15 @@ TRACE = "\n".join([
     _start("contourd-500", 1, "100.002910", "aaaa", 100002250000),
     _fire("<idle>-0", 1, "100.002915", "aaaa", 100002915400),
     _switch("<idle>-0", 1, "100.002917", "swapper/1", 0, 500),
+    # tick sleep for 100.003000, on time (interrupt 1 µs late, thread 4 µs after), then a delay
+    # sleep for 100.003250 begun at 100.003400: its timer fires (4 µs after the start) before
+    # the thread has switched out, so no switch follows; the next tick sleep ends it
+    _start("contourd-500", 1, "100.002950", "aaaa", 100003000000),
+    _fire("<idle>-0", 1, "100.003001", "aaaa", 100003001000),
+    _switch("<idle>-0", 1, "100.003005", "swapper/1", 0, 500),
+    _start("contourd-500", 1, "100.003400", "aaaa", 100003250000),
+    _fire("contourd-500", 1, "100.003404", "aaaa", 100003404200),
+    _start("contourd-500", 1, "100.003500", "aaaa", 100004000000),
 ])
 
 
@@ -163,12 +172,15 @@ class WakeTraceTest(unittest.TestCase):
     def test_each_wake_up_split_into_interrupt_and_scheduler(self):
         wakes = wake_trace.wakeups(wake_trace.parse(TRACE), 500)
         self.assertEqual([(w["started_late_us"], w["fire_late_us"], w["fire_to_run_us"])
-                          for w in wakes], [(0, 40, 12), (0, 250, 30), (0, 3, 897), (660, 5, 2)])
+                          for w in wakes], [(0, 40, 12), (0, 250, 30), (0, 3, 897), (660, 5, 2),
+                                            (0, 1, 4), (150, 4, 0)])
         self.assertEqual(wakes[1]["expires_ns"], 100001250000)
 
     def test_only_the_sync_delay_sleeps(self):
         wakes = wake_trace.wakeups(wake_trace.parse(TRACE), 500, delay_ns=250000)
-        self.assertEqual([w["expires_ns"] for w in wakes], [100001250000, 100002250000])
+        # The last one never switched out (its sleep began after its expiry): it is there too.
+        self.assertEqual([w["expires_ns"] for w in wakes],
+                         [100001250000, 100002250000, 100003250000])
 
     def test_another_threads_wake_ups(self):
         self.assertEqual(wake_trace.wakeups(wake_trace.parse(TRACE), 20), [])

@@ -130,11 +130,27 @@ def wakeups(events, tid, delay_ns=None):
     previous_expires = None
     fired = None  # (started entry, interrupt time µs) awaiting the switch to the thread
     out = []
+
+    def record(entry, fire_us, run_us):
+        expires, before, start_us = entry
+        if delay_ns is not None and (before is None or expires - before != delay_ns):
+            return
+        due_us = expires // 1000
+        out.append({"expires_ns": expires,
+                    "started_late_us": max(0, start_us - due_us),
+                    "fire_late_us": max(0, fire_us - max(due_us, start_us)),
+                    "fire_to_run_us": max(0, run_us - fire_us)})
+
     for pid, t_us, event, body in events:
         if event == "hrtimer_start" and pid == tid:
             f = dict(_FIELD.findall(body))
             if f.get("function") != SLEEP_FUNCTION:
                 continue
+            if fired is not None:
+                # The timer fired before the thread had switched out (a sleep begun at or after
+                # its expiry): it never left the CPU, so it ran on at the interrupt.
+                record(fired[0], fired[1], fired[1])
+                fired = None
             expires = int(f["expires"])
             started[f["hrtimer"]] = (expires, previous_expires, t_us)
             previous_expires = expires
@@ -145,15 +161,8 @@ def wakeups(events, tid, delay_ns=None):
         elif event == "sched_switch" and fired is not None:
             m = _NEXT_PID.search(body)
             if m and int(m[1]) == tid:
-                (expires, before, start_us), fire_us = fired
+                record(fired[0], fired[1], t_us)
                 fired = None
-                if delay_ns is not None and (before is None or expires - before != delay_ns):
-                    continue
-                due_us = expires // 1000
-                out.append({"expires_ns": expires,
-                            "started_late_us": max(0, start_us - due_us),
-                            "fire_late_us": max(0, fire_us - max(due_us, start_us)),
-                            "fire_to_run_us": max(0, t_us - fire_us)})
     return out
 
 
