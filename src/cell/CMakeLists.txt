@@ -25,10 +25,14 @@ add_library(contourd_cell STATIC
   cell.cpp
   cell_params.cpp
   clocks.cpp
+  egm_controller.cpp
+  egm_endpoint.cpp
+  egm_messages.cpp
   mjcf.cpp
   motion_model.cpp
   options.cpp
   rapid_controller.cpp
+  rapid_egm.cpp
   rapid_io.cpp
   rapid_motion.cpp
   rapid_sockets.cpp
@@ -47,10 +51,11 @@ target_include_directories(contourd_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(contourd_cell
   PUBLIC contourd_cell_pose contourd_cell_rapid contourd_protocol contourd_yaml contourd_vocabulary
          Eigen3::Eigen
-  PRIVATE mujoco::mujoco)
+  PRIVATE mujoco::mujoco contourd_protocol_egm_pb)
 
 add_executable(contour-cell main.cpp)
 target_link_libraries(contour-cell PRIVATE contourd_cell)
 target_compile_definitions(contour-cell PRIVATE
   CONTOURD_CELL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
-  CONTOURD_CELL_RAPID_MODULE="${CMAKE_SOURCE_DIR}/rapid/ContourServer.mod")
+  CONTOURD_CELL_RAPID_MODULE="${CMAKE_SOURCE_DIR}/rapid/ContourServer.mod"
+  CONTOURD_CELL_RAPID_EGM_MODULE="${CMAKE_SOURCE_DIR}/rapid/ContourEGM.mod")

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "egm_messages.hpp"
+
 namespace contourd::cell {
 namespace {
 
@@ -60,6 +62,7 @@ Cell::CreateResult Cell::create(const CellSetup& setup) {
   controller.module_path = setup.robot_program;
   controller.pc_address = setup.pc_address;
   controller.lookahead_moves = setup.preset.robot.lookahead_moves;
+  controller.dt_s = c->dt_s_;
   controller.log = setup.log;
   Cell* cell = c.get();
   auto loaded = RapidController::load(controller, *c->motion_, *c, [cell] { return cell->t_s(); });
@@ -93,8 +96,55 @@ void Cell::start(RobotServer& server) {
 }
 
 void Cell::begin_step() {
+  EgmController& egm = controller_->egm();
+  egm.step(t_s());
   motion_->advance(t_s());
   controller_->step();
+  if (const auto message = egm.message_due(t_s())) emit_egm(*message);
+}
+
+void Cell::emit_egm(const EgmRobotState& state) {
+  PendingStatus p;
+  p.bytes = encode_egm_robot(state);
+  p.egm = true;
+  p.sample_step = step_ + read_steps_;
+  // The truth log's view of it: the last reference taken stands for the command's seq.
+  protocol::StatusFrame s;
+  s.seq = controller_->egm().reference_seqno();
+  s.flags = state.running ? protocol::status_moving : 0;
+  p.status = s;
+  ++counters_.statuses;
+  if (state.running) ++counters_.moves;
+  last_status_seq_ = s.seq;
+  last_status_flags_ = s.flags;
+  last_status_step_ = step_;
+  last_status_target_ = state.planned_tcp;
+  if (!setup_.send_status_at_sensor_read) queue_outgoing(p.bytes, true);
+  if (pending_count_ == max_pending) release_oldest_pending();
+  pending_[pending_count_++] = std::move(p);
+}
+
+std::vector<std::byte> Cell::fresh_egm_message() {
+  return encode_egm_robot(controller_->egm().message_now(t_s()));
+}
+
+void Cell::take_egm_datagram(std::span<const std::byte> bytes) {
+  std::string why;
+  const std::optional<EgmReference> r = decode_egm_sensor(bytes, why);
+  if (!r) {
+    ++egm_bad_;
+    // At most one line per second of controller time: a flood must not flood the log.
+    if (setup_.log != nullptr && (egm_bad_logged_s_ < 0.0 || t_s() - egm_bad_logged_s_ >= 1.0)) {
+      std::fprintf(setup_.log,
+                   "contour-cell: t=%.3f s: EGM: ignored a datagram: %s (%llu so far)\n", t_s(),
+                   why.c_str(), static_cast<unsigned long long>(egm_bad_));
+      egm_bad_logged_s_ = t_s();
+    }
+    return;
+  }
+  ++egm_replies_;
+  egm_unanswered_ = false;
+  controller_->egm().take_reference(r->tcp, r->seqno, t_s());
 }
 
 void Cell::transmit(std::span<const std::byte> bytes) {
@@ -115,7 +165,7 @@ void Cell::transmit(std::span<const std::byte> bytes) {
     last_status_target_ =
         Pose{Vec3(s.x_mm, s.y_mm, s.z_mm), orient_zyx(s.ez_deg, s.ey_deg, s.ex_deg)};
   }
-  if (!setup_.send_status_at_sensor_read) queue_outgoing(p.bytes);
+  if (!setup_.send_status_at_sensor_read) queue_outgoing(p.bytes, false);
   if (pending_count_ == max_pending) release_oldest_pending();  // faster than the daemon reads
   pending_[pending_count_++] = std::move(p);
 }
@@ -128,16 +178,17 @@ void Cell::close_client() {
 void Cell::release_oldest_pending() {
   PendingStatus& p = pending_[0];
   if (p.status) sample(*p.status);
-  if (setup_.send_status_at_sensor_read) queue_outgoing(p.bytes);
+  if (setup_.send_status_at_sensor_read) queue_outgoing(p.bytes, p.egm);
   std::rotate(pending_.begin(), pending_.begin() + 1, pending_.end());
   --pending_count_;
 }
 
-void Cell::queue_outgoing(const std::vector<std::byte>& bytes) {
-  if (outgoing_count_ < max_pending) outgoing_[outgoing_count_++] = bytes;
+void Cell::queue_outgoing(const std::vector<std::byte>& bytes, bool egm) {
+  if (outgoing_count_ < max_pending) outgoing_[outgoing_count_++] = Outgoing{bytes, egm};
+  if (egm) egm_unanswered_ = true;
 }
 
-bool Cell::pop_outgoing(std::vector<std::byte>& out) {
+bool Cell::pop_outgoing(Outgoing& out) {
   if (outgoing_count_ == 0) return false;
   out = outgoing_[0];
   std::rotate(outgoing_.begin(), outgoing_.begin() + 1, outgoing_.end());

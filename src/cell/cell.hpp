@@ -106,8 +106,23 @@ class Cell final : private ProgramOutput {
   /// Status frames queued or waiting for the daemon's sensor read.
   bool frames_pending() const { return pending_count_ > 0 || outgoing_count_ > 0; }
 
-  /// The oldest frame due to be sent now.
-  bool pop_outgoing(std::vector<std::byte>& out);
+  /// A message due to be sent: a status frame on the robot socket, or an EgmRobot on EGM's UDP.
+  struct Outgoing {
+    std::vector<std::byte> bytes;
+    bool egm = false;
+  };
+  /// The oldest message due to be sent now.
+  bool pop_outgoing(Outgoing& out);
+  /// A datagram from the PC on EGM's UDP (an EgmSensor): its reference is taken at this instant.
+  void take_egm_datagram(std::span<const std::byte> bytes);
+  /// EGM: an EgmRobot went out and no EgmSensor came since, and the answer is due (lockstep:
+  /// command_arrival_s after it).
+  bool egm_reply_due() const { return egm_unanswered_ && step_ >= command_arrival_step(); }
+  /// EgmSensor datagrams taken, and those that were not one the cell could take.
+  std::uint64_t egm_replies() const { return egm_replies_; }
+  std::uint64_t egm_bad_datagrams() const { return egm_bad_; }
+  /// A new EgmRobot (the next seqno) for now, sent at once by the clock.
+  std::vector<std::byte> fresh_egm_message();
   /// Simulated time since connect().
   double t_s() const { return static_cast<double>(step_) * dt_s_; }
   std::int64_t step() const { return step_; }
@@ -136,6 +151,7 @@ class Cell final : private ProgramOutput {
   struct PendingStatus {
     std::vector<std::byte> bytes;
     std::optional<protocol::StatusFrame> status;  ///< when the bytes are a status frame
+    bool egm = false;                             ///< an EgmRobot (status: its summary)
     std::int64_t sample_step = 0;                 ///< when the daemon reads the sensors for it
   };
 
@@ -144,9 +160,11 @@ class Cell final : private ProgramOutput {
   void transmit(std::span<const std::byte> bytes) override;
   void close_client() override;
   void emit(const protocol::StatusFrame& status);
+  /// An EgmRobot is due (EgmController::message_due): queued like a status frame.
+  void emit_egm(const EgmRobotState& state);
   /// The daemon reads the sensors for `status`: new ADC files and a truth row.
   void sample(const protocol::StatusFrame& status);
-  void queue_outgoing(const std::vector<std::byte>& bytes);
+  void queue_outgoing(const std::vector<std::byte>& bytes, bool egm);
   /// The daemon reads the sensors for the oldest pending frame: sample, then queue it out.
   void release_oldest_pending();
   Pose start_tcp() const;
@@ -182,7 +200,11 @@ class Cell final : private ProgramOutput {
   static constexpr std::size_t max_pending = 8;
   std::array<PendingStatus, max_pending> pending_{};
   std::size_t pending_count_ = 0;
-  std::array<std::vector<std::byte>, max_pending> outgoing_{};
+  std::array<Outgoing, max_pending> outgoing_{};
+  bool egm_unanswered_ = false;
+  std::uint64_t egm_replies_ = 0;
+  std::uint64_t egm_bad_ = 0;
+  double egm_bad_logged_s_ = -1.0;
   std::size_t outgoing_count_ = 0;
 
   PlateContact contact_;               ///< at the current step

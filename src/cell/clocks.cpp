@@ -5,12 +5,48 @@
 namespace contourd::cell {
 namespace {
 
-/// Sends every frame that is due; false when the client is gone.
-bool send_due(Cell& cell, RobotServer& server) {
-  std::vector<std::byte> f;
+/// Sends every message that is due (status frames on the robot socket, EgmRobot messages on
+/// EGM's UDP); false when the socket client is gone.
+bool send_due(Cell& cell, RobotServer& server, EgmEndpoint* egm) {
+  Cell::Outgoing m;
   bool ok = true;
-  while (cell.pop_outgoing(f)) ok = server.send(f.data(), f.size()) && ok;
+  while (cell.pop_outgoing(m)) {
+    if (m.egm) {
+      if (egm != nullptr) egm->send(m.bytes);
+    } else {
+      ok = server.send(m.bytes.data(), m.bytes.size()) && ok;
+    }
+  }
   return ok;
+}
+
+/// Hands every datagram waiting on EGM's UDP to the cell; true when there was one.
+bool take_egm(Cell& cell, EgmEndpoint& egm) {
+  std::vector<std::byte> d;
+  bool any = false;
+  while (egm.receive(d)) {
+    cell.take_egm_datagram(d);
+    any = true;
+  }
+  return any;
+}
+
+double wall_s() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+/// Lockstep, EGM: the PC's first answer. Simulated time stands still (the robot holds) while the
+/// PC starts: up to `accept_timeout_s` of real time, a fresh EgmRobot every 50 ms (one sent
+/// before contourd bound its port is lost: UDP does not wait). True when an answer came.
+bool await_first_egm_answer(Cell& cell, EgmEndpoint& egm, double accept_timeout_s) {
+  const double deadline = wall_s() + accept_timeout_s;
+  while (!egm.wait(0.05)) {
+    if (wall_s() >= deadline) return false;
+    egm.send(cell.fresh_egm_message());
+  }
+  return true;
 }
 
 timespec add_ns(timespec t, std::int64_t ns) {
@@ -41,8 +77,11 @@ bool ready_to_accept(const Cell& cell, const RobotServer& server) {
 
 }  // namespace
 
-ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_s) {
+ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_s,
+                         EgmEndpoint* egm) {
   ClockResult result;
+  // EGM: after a wall timeout no answer is awaited until a datagram comes again.
+  bool egm_silent = false;
   const double wall_timeout_s = cell.setup().preset.lockstep.wall_timeout_s;
   // After a wall timeout no command is awaited until the robot sends its next status frame.
   std::uint64_t silent_until_status = 0;
@@ -71,13 +110,31 @@ ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_
       }
       cell.run_program();
     }
+    if (egm != nullptr) {
+      if (!egm_silent && cell.egm_reply_due()) {
+        // contourd's answer to the last EgmRobot is due: wait for it in real time (bounded).
+        const bool answered = cell.egm_replies() == 0
+                                  ? await_first_egm_answer(cell, *egm, accept_timeout_s)
+                                  : egm->wait(wall_timeout_s);
+        if (!answered && cell.egm_replies() == 0) {
+          result.reason = EndReason::client_closed;
+          return result;
+        }
+        egm_silent = !answered;
+      }
+      if (take_egm(cell, *egm)) {
+        egm_silent = false;
+        cell.run_program();
+      }
+    }
     result.reason = cell.end_step();
-    if (!send_due(cell, server) && server.connected()) server.close_client();
+    if (!send_due(cell, server, egm) && server.connected()) server.close_client();
     if (result.reason != EndReason::running) return result;
   }
 }
 
-ClockResult run_realtime(Cell& cell, RobotServer& server, double accept_timeout_s) {
+ClockResult run_realtime(Cell& cell, RobotServer& server, double accept_timeout_s,
+                         EgmEndpoint* egm) {
   ClockResult result;
   const auto step_ns = static_cast<std::int64_t>(cell.dt_s() * 1e9);
   timespec start{};
@@ -111,8 +168,9 @@ ClockResult run_realtime(Cell& cell, RobotServer& server, double accept_timeout_
       server.receive(0.0, cell.program_receive_bytes());
       cell.run_program();
     }
+    if (egm != nullptr && take_egm(cell, *egm)) cell.run_program();
     result.reason = cell.end_step();
-    if (!send_due(cell, server) && server.connected()) server.close_client();
+    if (!send_due(cell, server, egm) && server.connected()) server.close_client();
     if (result.reason != EndReason::running) return result;
   }
 }

@@ -15,9 +15,15 @@
 // stops, or the client goes: the PC closed the connection, or did not come back within
 // `accept_timeout_s` after the robot closed it (rapid/PROTOCOL.md: wrong size or magic, link
 // dead).
+// With EGM the PC answers each EgmRobot on UDP: lockstep waits for the answer at
+// command_arrival_s after the message (up to wall_timeout_s of real time; the first answer of
+// the run up to accept_timeout_s, while simulated time stands still); after a wall timeout the
+// simulation runs on without waiting until the PC answers again, and the controller's own
+// \CommTimeout decides what the robot does. Realtime takes the answers as they come.
 #include <cstdint>
 
 #include "cell.hpp"
+#include "egm_endpoint.hpp"
 #include "robot_server.hpp"
 
 namespace contourd::cell {
@@ -29,8 +35,11 @@ struct ClockResult {
   std::uint64_t late_steps = 0;  ///< realtime: steps that started more than one step late
 };
 
-/// Runs the started cell (Cell::start(server): the program waits in SocketAccept) to its end.
-ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_s);
-ClockResult run_realtime(Cell& cell, RobotServer& server, double accept_timeout_s);
+/// Runs the started cell (Cell::start(server): the program waits in SocketAccept, or streams EGM)
+/// to its end. `egm`: the controller's UdpUc device, for a program that uses EGM.
+ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_s,
+                         EgmEndpoint* egm = nullptr);
+ClockResult run_realtime(Cell& cell, RobotServer& server, double accept_timeout_s,
+                         EgmEndpoint* egm = nullptr);
 
 }  // namespace contourd::cell

@@ -3,12 +3,14 @@
 #include <sys/resource.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "adc.hpp"
 #include "cell.hpp"
 #include "cell_params.hpp"
 #include "clocks.hpp"
+#include "egm_endpoint.hpp"
 #include "options.hpp"
 #include "robot_server.hpp"
 #include "run_result.hpp"
@@ -20,6 +22,9 @@
 #endif
 #ifndef CONTOURD_CELL_RAPID_MODULE
 #define CONTOURD_CELL_RAPID_MODULE "rapid/ContourServer.mod"
+#endif
+#ifndef CONTOURD_CELL_RAPID_EGM_MODULE
+#define CONTOURD_CELL_RAPID_EGM_MODULE "rapid/ContourEGM.mod"
 #endif
 
 namespace {
@@ -83,11 +88,11 @@ int run(int argc, char** argv) {
     return exit_bad_input;
   }
 
-  if (preset.params->robot.interface != RobotInterface::socket) {
+  const bool egm = preset.params->robot.interface == RobotInterface::egm;
+  if (egm && !o.egm_port) {
     std::fprintf(stderr,
-                 "%s: robot.interface: egm: the virtual cell runs the RAPID socket module, which "
-                 "takes move times of 20 ms and more; EGM is not modelled yet. For the fastest "
-                 "socket cycle use --preset fast\n",
+                 "contour-cell: %s: robot.interface: egm needs --egm-port N, the PC's EGM port "
+                 "(contourd's robot.egm.port)\n",
                  preset_path.c_str());
     return exit_bad_input;
   }
@@ -101,10 +106,10 @@ int run(int argc, char** argv) {
   if (sc.op.type == OperatorType::programmed) setup.travel_direction_deg = sc.op.direction_deg;
   setup.sysfs_dir = o.sysfs_dir;
   setup.truth_path = o.truth;
-  setup.robot_program = !o.robot_program.empty() ? o.robot_program
-                        : !sc.robot_program_path().empty()
-                            ? sc.robot_program_path()
-                            : std::string(CONTOURD_CELL_RAPID_MODULE);
+  setup.robot_program = !o.robot_program.empty()           ? o.robot_program
+                        : !sc.robot_program_path().empty() ? sc.robot_program_path()
+                        : egm ? std::string(CONTOURD_CELL_RAPID_EGM_MODULE)
+                              : std::string(CONTOURD_CELL_RAPID_MODULE);
   setup.pc_address = o.pc_address;
   setup.send_status_at_sensor_read = o.clock == ClockKind::lockstep;
   setup.periodic_sensor_updates = o.clock == ClockKind::realtime;
@@ -126,6 +131,15 @@ int run(int argc, char** argv) {
     return exit_failure;
   }
   RobotServer& server = *std::get<0>(listening);
+  std::unique_ptr<EgmEndpoint> egm_udp;
+  if (egm) {
+    auto opened = EgmEndpoint::open(*o.egm_port);
+    if (const auto* e = std::get_if<std::string>(&opened)) {
+      std::fprintf(stderr, "contour-cell: %s\n", e->c_str());
+      return exit_failure;
+    }
+    egm_udp = std::move(std::get<0>(opened));
+  }
   cell.settle();
   std::fprintf(stderr,
                "contour-cell: listening on 127.0.0.1:%u (preset %s, clock %s, program %s), "
@@ -133,12 +147,23 @@ int run(int argc, char** argv) {
                server.port(), to_string(preset_name),
                o.clock == ClockKind::lockstep ? "lockstep" : "realtime",
                setup.robot_program.c_str(), o.sysfs_dir.c_str());
+  if (egm_udp) {
+    std::fprintf(stderr,
+                 "contour-cell: EGM: UdpUc device on 127.0.0.1:%u streams to 127.0.0.1:%u\n",
+                 egm_udp->local_port(), *o.egm_port);
+  }
   std::fflush(stderr);
   cell.start(server);
   const ClockResult result = o.clock == ClockKind::lockstep
-                                 ? run_lockstep(cell, server, o.accept_timeout_s)
-                                 : run_realtime(cell, server, o.accept_timeout_s);
-  if (result.reason == EndReason::client_closed && cell.counters().statuses == 0) {
+                                 ? run_lockstep(cell, server, o.accept_timeout_s, egm_udp.get())
+                                 : run_realtime(cell, server, o.accept_timeout_s, egm_udp.get());
+  if (egm && result.reason == EndReason::client_closed && cell.egm_replies() == 0) {
+    std::fprintf(stderr, "contour-cell: no EgmSensor came back from 127.0.0.1:%u within %g s\n",
+                 *o.egm_port, o.accept_timeout_s);
+    cell.finish();
+    return exit_failure;
+  }
+  if (!egm && result.reason == EndReason::client_closed && cell.counters().statuses == 0) {
     std::fprintf(stderr, "contour-cell: no client connected to 127.0.0.1:%u within %g s\n",
                  server.port(), o.accept_timeout_s);
     cell.finish();
@@ -165,6 +190,16 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, ", %llu late steps", static_cast<unsigned long long>(result.late_steps));
   }
   std::fprintf(stderr, "\n");
+  if (egm_udp) {
+    std::fprintf(stderr,
+                 "contour-cell: EGM: %llu EgmRobot sent (%llu refused), %llu EgmSensor taken, "
+                 "%llu datagrams ignored, %llu from elsewhere\n",
+                 static_cast<unsigned long long>(egm_udp->sent()),
+                 static_cast<unsigned long long>(egm_udp->send_failures()),
+                 static_cast<unsigned long long>(cell.egm_replies()),
+                 static_cast<unsigned long long>(cell.egm_bad_datagrams()),
+                 static_cast<unsigned long long>(egm_udp->foreign()));
+  }
   // Where the run's time went, for the bench (tools/bench_lib/sweep.py reads this line).
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -73,10 +73,28 @@ void MotionModel::clear() {
   count_ = 0;
 }
 
+void MotionModel::guide(const Pose& flange) {
+  guided_ = true;
+  guide_ = flange;
+  count_ = 0;
+}
+
+void MotionModel::release() {
+  if (!guided_) return;
+  guided_ = false;
+  hold_ = planned_;
+}
+
 void MotionModel::advance(double t_s) {
   t_s_ = t_s;
   if (stopped_) {
     planned_ = hold_;
+    servo_follow();
+    return;
+  }
+  if (guided_) {
+    planned_ = guide_;
+    hold_ = guide_;
     servo_follow();
     return;
   }

@@ -39,6 +39,12 @@ class MotionModel {
     clear();
   }
   bool stopped() const { return stopped_; }
+  /// Externally guided motion: the path is at `flange` from this step on, until release(); moves
+  /// still queued are dropped.
+  void guide(const Pose& flange);
+  /// The guidance ends: the path holds where it left it (EGM_STOP_HOLD).
+  void release();
+  bool guided() const { return guided_; }
   /// The servo has caught up with a path that stands still (WaitRob \ZeroSpeed): the executed
   /// flange moved less than 1 um in the last step.
   bool at_zero_speed() const { return zero_speed_; }
@@ -85,6 +91,8 @@ class MotionModel {
   Pose planned_;
   Pose executed_;
   bool stopped_ = false;
+  bool guided_ = false;
+  Pose guide_;
   double stopped_at_s_ = 0.0;
   bool zero_speed_ = true;
   double tcp_z_mm_ = 0.0;

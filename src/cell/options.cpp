@@ -8,9 +8,9 @@ namespace contourd::cell {
 std::string usage() {
   return "usage: contour-cell --scenario FILE --sysfs-dir DIR --port N --truth FILE [--result "
          "FILE]\n"
-         "                    [--clock lockstep|realtime] [--preset paper|fast|low_latency]\n"
+         "                    [--clock lockstep|realtime] [--preset paper|fast|egm]\n"
          "                    [--config-dir DIR] [--accept-timeout-s S] [--quiet]\n"
-         "                    [--robot-program FILE.mod] [--pc-address ADDR]\n"
+         "                    [--robot-program FILE.mod] [--pc-address ADDR] [--egm-port N]\n"
          "       contour-cell --print-calibration [--config-dir DIR]\n"
          "       contour-cell --describe-scenario --scenario FILE\n"
          "\n"
@@ -31,7 +31,10 @@ std::string usage() {
          "  --config-dir DIR      holds cell-<preset>.yaml and cell-tool.yaml\n"
          "  --accept-timeout-s S  give up when no client connects within S seconds (default 30)\n"
          "  --robot-program FILE  the RAPID module the robot runs (default: the scenario's\n"
-         "                        robot_program, else rapid/ContourServer.mod)\n"
+         "                        robot_program, else rapid/ContourServer.mod, or\n"
+         "                        rapid/ContourEGM.mod for an EGM preset)\n"
+         "  --egm-port N          the PC's EGM port (contourd's robot.egm.port) that the\n"
+         "                        controller's UdpUc device streams to; needed by an EGM preset\n"
          "  --pc-address ADDR     how a client on 127.0.0.1 appears to the module's\n"
          "                        SocketAccept \\ClientAddress (default 192.168.125.2)\n"
          "  --quiet               no log lines (the RAPID event log, the cell's notes)\n"
@@ -66,7 +69,7 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
     } else if (arg == "--scenario" || arg == "--sysfs-dir" || arg == "--truth" ||
                arg == "--result" || arg == "--config-dir" || arg == "--port" || arg == "--clock" ||
                arg == "--preset" || arg == "--accept-timeout-s" || arg == "--robot-program" ||
-               arg == "--pc-address") {
+               arg == "--egm-port" || arg == "--pc-address") {
       if (!value(v) || v.empty()) return std::string(arg) + " needs a value";
       if (arg == "--scenario") {
         o.scenario = v;
@@ -82,6 +85,13 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
         o.robot_program = v;
       } else if (arg == "--pc-address") {
         o.pc_address = v;
+      } else if (arg == "--egm-port") {
+        unsigned port = 0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), port);
+        if (ec != std::errc{} || end != v.data() + v.size() || port == 0 || port > 65535) {
+          return "--egm-port: '" + v + "' is not a port number (1 to 65535)";
+        }
+        o.egm_port = static_cast<std::uint16_t>(port);
       } else if (arg == "--port") {
         unsigned port = 0;
         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), port);
@@ -100,8 +110,7 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
         }
       } else if (arg == "--preset") {
         o.preset = preset_from_string(v);
-        if (!o.preset)
-          return "--preset: '" + v + "' is not allowed; allowed: paper, fast, low_latency";
+        if (!o.preset) return "--preset: '" + v + "' is not allowed; allowed: paper, fast, egm";
       } else {
         double s = 0.0;
         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), s);

@@ -14,6 +14,7 @@ struct Options {
   std::string scenario;
   std::string sysfs_dir;
   std::uint16_t port = 0;
+  std::optional<std::uint16_t> egm_port;  ///< the PC's EGM port (an EGM preset needs it)
   std::string truth;
   std::string result;  ///< --result: the run's end and dense truth as JSON ("" = not written)
   ClockKind clock = ClockKind::lockstep;

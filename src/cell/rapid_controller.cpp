@@ -24,11 +24,12 @@ RapidController::RapidController(const ControllerSetup& setup, MotionModel& moti
                                  ProgramOutput& output, std::function<double()> now_s)
     : setup_(setup),
       engine_(std::make_unique<rapid::Engine>()),
-      world_(motion, output, std::move(now_s)) {
+      world_(motion, output, std::move(now_s), setup.dt_s) {
   world_.engine = engine_.get();
   world_.lookahead_moves = setup.lookahead_moves;
   world_.pc_address = setup.pc_address;
   world_.digital_outputs = setup.digital_outputs;
+  world_.udpuc_devices = setup.udpuc_devices;
 }
 
 RapidController::~RapidController() { engine_->stop(); }
@@ -42,6 +43,7 @@ RapidController::LoadResult RapidController::load(const ControllerSetup& setup, 
   add_socket_routines(*c->engine_, c->world_);
   add_motion_routines(*c->engine_, c->world_);
   add_io_routines(*c->engine_, c->world_);
+  add_egm_routines(*c->engine_, c->world_);
   const std::vector<rapid::Diagnostic> problems = c->engine_->load(*source, setup.module_path);
   if (!problems.empty()) {
     std::string text;

@@ -24,6 +24,9 @@ struct ControllerSetup {
   std::string pc_address = "192.168.125.2";
   /// The virtual controller's I/O configuration: its digital outputs (AliasIO finds these).
   std::vector<std::string> digital_outputs{"doContourSync"};
+  /// Its UdpUc devices (EGMSetupUC finds these): the PC's, as rapid/README.md configures it.
+  std::vector<std::string> udpuc_devices{"ContourPC"};
+  double dt_s = 0.001;      ///< the cell's step (EGM's filter)
   int lookahead_moves = 3;  ///< a fly-by MoveL returns while at most this many moves are unfinished
   std::FILE* log = stderr;  ///< the event log, one line each; nullptr: kept in memory only
 };
@@ -55,6 +58,9 @@ class RapidController final : public rapid::Host {
   const std::vector<OutputEvent>& output_events() const { return world_.output_events; }
   const std::vector<std::string>& event_log() const { return event_log_; }
   const rapid::Engine& engine() const { return *engine_; }
+  /// The controller's Externally Guided Motion (the cell streams and steps it).
+  EgmController& egm() { return world_.egm; }
+  const EgmController& egm() const { return world_.egm; }
 
   // rapid::Host
   double now_s() override { return world_.now_s(); }

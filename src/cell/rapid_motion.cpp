@@ -11,20 +11,21 @@
 #include "rapid_world_specs.hpp"
 
 namespace contourd::cell {
-namespace {
 
 using rapid::Arguments;
 using rapid::CallContext;
 using rapid::ErrorCode;
 using rapid::Value;
 
-double component(const Value& record, const char* name) { return number(*record.field(name)); }
+static double component(const Value& record, const char* name) {
+  return number(*record.field(name));
+}
 
-Vec3 pos_of(const Value& pos) {
+static Vec3 pos_of(const Value& pos) {
   return Vec3(component(pos, "x"), component(pos, "y"), component(pos, "z"));
 }
 
-Orient orient_of(const Value& rot) {
+static Orient orient_of(const Value& rot) {
   return Orient{component(rot, "q1"), component(rot, "q2"), component(rot, "q3"),
                 component(rot, "q4")};
 }
@@ -55,6 +56,8 @@ void require_wobj0(Arguments& args, CallContext& ctx) {
     ctx.raise(ErrorCode::ERR_ARGVALERR, "\\WObj: the virtual cell models wobj0 only");
   }
 }
+
+namespace {
 
 void set_pos(Value& pos, const Vec3& p) {
   *pos.field("x") = Value::num(static_cast<float>(p.x()));

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "egm_controller.hpp"
 #include "motion_model.hpp"
 #include "rapid/engine.hpp"
 #include "robot_server.hpp"
@@ -38,8 +39,8 @@ class ProgramOutput {
 };
 
 struct RapidWorld {
-  RapidWorld(MotionModel& m, ProgramOutput& out, std::function<double()> clock)
-      : motion(m), output(out), now_s(std::move(clock)) {}
+  RapidWorld(MotionModel& m, ProgramOutput& out, std::function<double()> clock, double dt_s)
+      : motion(m), output(out), now_s(std::move(clock)), egm(m, dt_s) {}
 
   MotionModel& motion;
   RobotServer* server = nullptr;  ///< attached before the program starts
@@ -49,6 +50,10 @@ struct RapidWorld {
   int lookahead_moves = 3;  ///< fly-by MoveL returns once no more moves are unfinished
   std::string pc_address;   ///< the address a client on 127.0.0.1 has for the program
   std::vector<std::string> digital_outputs;  ///< the I/O configuration's digital outputs
+  std::vector<std::string> udpuc_devices;    ///< the I/O configuration's UdpUc devices (EGM)
+
+  // ---- Externally Guided Motion (rapid_egm.cpp) ----
+  EgmController egm;
 
   // ---- sockets (rapid_sockets.cpp) ----
   enum class SocketState : std::uint8_t { created, bound, listening, connected };
@@ -77,9 +82,17 @@ struct RapidWorld {
 
 /// A num or dnum argument as a double.
 double number(const rapid::Value& v);
+/// A pose (or robtarget) record as the cell's Pose.
+Pose pose_of(const rapid::Value& record);
+bool is_identity(const Pose& p);
+/// The TCP z of `tool` (tooldata); raises ERR_ARGVALERR for a TCP off the flange's z axis.
+double tcp_z_of(const rapid::Value& tool, rapid::CallContext& ctx);
+/// Raises ERR_ARGVALERR when \WObj is present and not wobj0.
+void require_wobj0(rapid::Arguments& args, rapid::CallContext& ctx);
 
 void add_socket_routines(rapid::Engine& engine, RapidWorld& world);
 void add_motion_routines(rapid::Engine& engine, RapidWorld& world);
 void add_io_routines(rapid::Engine& engine, RapidWorld& world);
+void add_egm_routines(rapid::Engine& engine, RapidWorld& world);
 
 }  // namespace contourd::cell

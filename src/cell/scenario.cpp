@@ -27,7 +27,7 @@ constexpr std::array<Choice<SurfaceType>, 3> surface_types{{
 constexpr std::array<Choice<PresetName>, 3> preset_names{{
     {"paper", PresetName::paper},
     {"fast", PresetName::fast},
-    {"low_latency", PresetName::low_latency},
+    {"egm", PresetName::egm},
 }};
 constexpr std::array<Choice<PlannedEnd>, 2> planned_ends{{
     {"duration", PlannedEnd::duration},
@@ -282,8 +282,8 @@ const char* to_string(PresetName p) {
       return "paper";
     case PresetName::fast:
       return "fast";
-    case PresetName::low_latency:
-      return "low_latency";
+    case PresetName::egm:
+      return "egm";
   }
   return "unknown";
 }
@@ -295,7 +295,7 @@ const char* to_string(OperatorType t) {
 std::optional<PresetName> preset_from_string(std::string_view name) {
   if (name == "paper") return PresetName::paper;
   if (name == "fast") return PresetName::fast;
-  if (name == "low_latency") return PresetName::low_latency;
+  if (name == "egm") return PresetName::egm;
   return std::nullopt;
 }
 

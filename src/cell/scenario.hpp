@@ -25,7 +25,7 @@ struct OperatorSpec {
   std::vector<vocabulary::JoystickScriptPoint> script;  ///< joystick: [[t_s, jx, jy, enable], ...]
 };
 
-enum class PresetName : std::uint8_t { paper, fast, low_latency };
+enum class PresetName : std::uint8_t { paper, fast, egm };
 
 struct Scenario {
   std::string source_path;
@@ -62,7 +62,7 @@ ScenarioLoad load_scenario(const std::string& path);
 const char* to_string(PresetName p);
 const char* to_string(OperatorType t);
 using vocabulary::to_string;  // to_string(vocabulary::Mode), for the scenario's mode
-/// nullopt unless `name` is "paper", "fast" or "low_latency".
+/// nullopt unless `name` is "paper", "fast" or "egm".
 std::optional<PresetName> preset_from_string(std::string_view name);
 
 }  // namespace contourd::cell

@@ -392,7 +392,6 @@ const StatusEvent& EgmRobotLink::latest_status() const { return impl_->latest; }
 const LinkStats& EgmRobotLink::stats() const { return impl_->stats; }
 const char* EgmRobotLink::last_error() const { return impl_->error; }
 RobotCondition EgmRobotLink::condition() const { return impl_->robot_condition; }
-const protocol::egm::RobotMessage& EgmRobotLink::latest_message() const { return impl_->message; }
 const EgmPose& EgmRobotLink::planned() const { return impl_->planned_pose; }
 std::uint16_t EgmRobotLink::local_port() const { return impl_->local_port; }
 

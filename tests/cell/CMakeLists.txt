@@ -13,11 +13,12 @@ contourd_test(cell_tests
   physics_test.cpp
   motion_model_test.cpp
   rapid_pose_test.cpp
+  rapid_egm_test.cpp
   rapid_protocol_test.cpp
   run_end_test.cpp
   scenario_loader_test.cpp
   sysfs_writer_test.cpp
-  LIBS contourd_cell)
+  LIBS contourd_cell contourd_protocol_egm_pb)
 target_include_directories(cell_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The CLI tests run the binary.
 add_dependencies(cell_tests contour-cell)
@@ -35,7 +36,7 @@ contourd_test(cell_conventions_crosscheck_test
 contourd_test(cell_daemon_compat_tests
   cell_fixture.cpp
   daemon_compat_test.cpp
-  LIBS contourd_cell contourd_config contourd_io)
+  LIBS contourd_cell contourd_config contourd_io contourd_protocol_egm_pb)
 target_include_directories(cell_daemon_compat_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # tools/run-scenario with this tree's cell and daemon (any Python 3: the runner needs only the

@@ -1,5 +1,7 @@
 #include "cell_fixture.hpp"
 
+#include "egm.pb.h"
+
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -139,7 +141,81 @@ std::optional<protocol::StatusFrame> TestClient::receive(double timeout_s) {
   return d.frame;
 }
 
-CellThread::CellThread(const CellSetup& setup, ClockKind clock, double accept_timeout_s) {
+TestEgmPc::TestEgmPc() {
+  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    throw std::runtime_error("cannot bind the test PC's EGM port");
+  }
+  socklen_t len = sizeof a;
+  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+  port_ = ntohs(a.sin_port);
+}
+
+TestEgmPc::~TestEgmPc() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+namespace {
+
+Pose pose_from(const abb::egm::EgmPose& p) {
+  return Pose{Vec3(p.pos().x(), p.pos().y(), p.pos().z()),
+              Orient{p.orient().u0(), p.orient().u1(), p.orient().u2(), p.orient().u3()}};
+}
+
+}  // namespace
+
+std::optional<TestEgmPc::Robot> TestEgmPc::receive(double timeout_s) {
+  pollfd p{fd_, POLLIN, 0};
+  if (::poll(&p, 1, static_cast<int>(timeout_s * 1000.0)) <= 0) return std::nullopt;
+  std::string buf(65536, '\0');
+  sockaddr_in from{};
+  socklen_t len = sizeof from;
+  const ssize_t n =
+      ::recvfrom(fd_, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+  if (n <= 0) return std::nullopt;
+  robot_port_ = ntohs(from.sin_port);
+  abb::egm::EgmRobot m;
+  if (!m.ParseFromArray(buf.data(), static_cast<int>(n))) {
+    throw std::runtime_error("the cell sent a datagram that is no EgmRobot");
+  }
+  Robot r;
+  r.seqno = m.header().seqno();
+  r.tm_ms = m.header().tm();
+  r.feedback = pose_from(m.feedback().cartesian());
+  r.planned = pose_from(m.planned().cartesian());
+  r.running = m.mcistate().state() == abb::egm::EgmMCIState::MCI_RUNNING;
+  r.convergence_met = m.mciconvergencemet();
+  return r;
+}
+
+void TestEgmPc::answer_raw(const std::string& bytes) {
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(robot_port_);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+}
+
+void TestEgmPc::answer(const Pose& tcp) {
+  abb::egm::EgmSensor m;
+  m.mutable_header()->set_seqno(++seqno_);
+  m.mutable_header()->set_mtype(abb::egm::EgmHeader::MSGTYPE_CORRECTION);
+  auto* c = m.mutable_planned()->mutable_cartesian();
+  c->mutable_pos()->set_x(tcp.trans.x());
+  c->mutable_pos()->set_y(tcp.trans.y());
+  c->mutable_pos()->set_z(tcp.trans.z());
+  c->mutable_orient()->set_u0(tcp.rot.q1);
+  c->mutable_orient()->set_u1(tcp.rot.q2);
+  c->mutable_orient()->set_u2(tcp.rot.q3);
+  c->mutable_orient()->set_u3(tcp.rot.q4);
+  answer_raw(m.SerializeAsString());
+}
+
+CellThread::CellThread(const CellSetup& setup, ClockKind clock, double accept_timeout_s,
+                       std::optional<std::uint16_t> egm_pc_port) {
   auto c = Cell::create(setup);
   if (auto* e = std::get_if<Cell::CreateError>(&c)) throw std::runtime_error(e->message);
   cell_ = std::move(std::get<0>(c));
@@ -147,11 +223,17 @@ CellThread::CellThread(const CellSetup& setup, ClockKind clock, double accept_ti
   if (auto* e = std::get_if<std::string>(&s)) throw std::runtime_error(*e);
   server_ = std::move(std::get<0>(s));
   port_ = server_->port();
+  if (egm_pc_port) {
+    auto e = EgmEndpoint::open(*egm_pc_port);
+    if (auto* m = std::get_if<std::string>(&e)) throw std::runtime_error(*m);
+    egm_ = std::move(std::get<0>(e));
+  }
   cell_->settle();
   cell_->start(*server_);
   thread_ = std::thread([this, clock, accept_timeout_s] {
-    result_ = clock == ClockKind::lockstep ? run_lockstep(*cell_, *server_, accept_timeout_s)
-                                           : run_realtime(*cell_, *server_, accept_timeout_s);
+    result_ = clock == ClockKind::lockstep
+                  ? run_lockstep(*cell_, *server_, accept_timeout_s, egm_.get())
+                  : run_realtime(*cell_, *server_, accept_timeout_s, egm_.get());
     server_->close_client();
     cell_->finish();
   });

@@ -67,11 +67,46 @@ class TestClient {
   int fd_ = -1;
 };
 
+/// The PC's side of EGM over a real UDP socket on 127.0.0.1 (libprotobuf): takes the cell's
+/// EgmRobot messages and answers with EgmSensor references to where each came from.
+class TestEgmPc {
+ public:
+  TestEgmPc();
+  ~TestEgmPc();
+  TestEgmPc(const TestEgmPc&) = delete;
+  TestEgmPc& operator=(const TestEgmPc&) = delete;
+  std::uint16_t port() const { return port_; }
+  /// What the test reads of an EgmRobot.
+  struct Robot {
+    std::uint32_t seqno = 0;
+    std::uint32_t tm_ms = 0;
+    Pose feedback;
+    Pose planned;
+    bool running = false;  ///< mciState MCI_RUNNING
+    bool convergence_met = false;
+  };
+  /// The next EgmRobot, or nullopt when none comes within `timeout_s`.
+  std::optional<Robot> receive(double timeout_s = 10.0);
+  /// An EgmSensor (CORRECTION, the next seqno) with `tcp` as its planned pose, to the sender of
+  /// the last EgmRobot received.
+  void answer(const Pose& tcp);
+  /// Raw bytes to the sender of the last EgmRobot.
+  void answer_raw(const std::string& bytes);
+
+ private:
+  int fd_ = -1;
+  std::uint16_t port_ = 0;
+  std::uint16_t robot_port_ = 0;
+  std::uint32_t seqno_ = 0;
+};
+
 /// A cell and its robot server on a thread: settle, start the RAPID program, run the clock (which
 /// waits up to `accept_timeout_s` for each client).
 class CellThread {
  public:
-  CellThread(const CellSetup& setup, ClockKind clock, double accept_timeout_s = 10.0);
+  /// `egm_pc_port`: the controller's UdpUc device streams to 127.0.0.1 on this port.
+  CellThread(const CellSetup& setup, ClockKind clock, double accept_timeout_s = 10.0,
+             std::optional<std::uint16_t> egm_pc_port = std::nullopt);
   ~CellThread();
   std::uint16_t port() const { return port_; }
   /// Waits for the run to end.
@@ -82,6 +117,7 @@ class CellThread {
  private:
   std::unique_ptr<Cell> cell_;
   std::unique_ptr<RobotServer> server_;
+  std::unique_ptr<EgmEndpoint> egm_;
   std::uint16_t port_ = 0;
   ClockResult result_;
   std::thread thread_;

@@ -21,7 +21,7 @@ TEST(CellParams, ShippedPresetsLoad) {
   EXPECT_EQ(fast.robot.cycle_s, 0.020);
   EXPECT_EQ(fast.robot.interface, RobotInterface::socket);
   EXPECT_LT(fast.lockstep.command_arrival_s, fast.robot.cycle_s);
-  const CellPreset egm = test::shipped_preset("low_latency");
+  const CellPreset egm = test::shipped_preset("egm");
   EXPECT_EQ(egm.robot.cycle_s, 0.004);
   EXPECT_EQ(egm.robot.interface, RobotInterface::egm);
 }

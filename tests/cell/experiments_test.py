@@ -10,6 +10,8 @@ ground truth of summary.json (issue 5):
   within 20 cycles of the start of motion (the README's claim);
 - the 100 mm/s test with the fast timing (the RAPID module at 20 ms): contact and range kept,
   and the motion priority holds the robot back far less than at the paper's 150 ms;
+- the same with EGM (rapid/ContourEGM.mod, 4 ms): kept, a shorter measured lag from command to
+  motion than the socket module's fastest, and a higher mean speed;
 - determinism: the same scenario and seed twice give a byte-identical truth.csv, also for a
   scripted joystick and with both cores busy during one of the runs (every input of a lockstep
   run follows the robot's clock, none the PC's).
@@ -99,6 +101,15 @@ class DynamicTests(unittest.TestCase):
         self.assertGreater(fast["mean_speed_mm_s"], 2.0 * paper["mean_speed_mm_s"],
                            "a tenth of the lag lets the motion priority run much faster")
 
+    def test_100_mm_s_with_egm_is_kept_faster_and_lags_less(self):
+        # The IRC5 running rapid/ContourEGM.mod (Externally Guided Motion, 4 ms) against the
+        # socket module at its fastest (20 ms): contact, range and flatness kept at every step,
+        # a shorter lag from command to motion (measured on the truth), a higher mean speed.
+        egm = self.check_kept("dynamic-100-egm")
+        fast, _ = run("dynamic-100-fast", "dynamic-100-fast-beside-egm")
+        self.assertLess(egm["command_lag_ms"], fast["command_lag_ms"])
+        self.assertGreater(egm["mean_speed_mm_s"], fast["mean_speed_mm_s"])
+
     def test_a_4_mm_drop_does_not_end_the_traverse(self):
         # The landing spike is far above the motion supervision's limit for a millisecond; the
         # robot feels the shaft, not the plate (tools/scenarios/drop-4mm-75-programmed.yaml).
@@ -165,6 +176,10 @@ class Determinism(unittest.TestCase):
 
     def test_scripted_joystick_in_manual_mode(self):
         self.check_same_truth("dynamic-100-manual")
+
+    def test_egm(self):
+        # Every EgmSensor is waited for at its simulated instant, whatever the machine's load.
+        self.check_same_truth("dynamic-100-egm")
 
 
 if __name__ == "__main__":

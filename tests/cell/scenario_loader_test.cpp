@@ -73,7 +73,7 @@ operator:
   type: joystick
   script: [[0, 0, 0, false], [1.5, 1, -0.5, 1]]
 mode: manual
-preset: low_latency
+preset: egm
 speed_mm_s: 0
 duration_s: 2.5
 seed: 0
@@ -96,7 +96,7 @@ config: /etc/contourd.yaml
   EXPECT_TRUE(r.scenario->op.script[1].enable);
   EXPECT_FALSE(r.scenario->op.script[0].enable);
   EXPECT_EQ(r.scenario->mode, vocabulary::Mode::manual);
-  EXPECT_EQ(r.scenario->preset, PresetName::low_latency);
+  EXPECT_EQ(r.scenario->preset, PresetName::egm);
   EXPECT_EQ(r.scenario->config_path(), "/etc/contourd.yaml");
 }
 
@@ -141,14 +141,14 @@ TEST(ScenarioLoader, RejectsWrongTypesAndRanges) {
       "F:14:7: seed: expected an integer, got '1.5'");
   EXPECT_EQ(errors_of(sine_surface + programmed_operator +
                       replace_line(rest, "preset:", "preset: quick")),
-            "F:11:9: preset: 'quick' is not allowed; allowed: paper, fast, low_latency");
+            "F:11:9: preset: 'quick' is not allowed; allowed: paper, fast, egm");
   EXPECT_EQ(errors_of(replace_line(sine_surface, "  amplitude_mm:", "  amplitude_mm: .nan") +
                       programmed_operator + rest),
             "F:5:17: surface.amplitude_mm: .nan is not a finite number");
   // File text in a message is escaped: no terminal control sequence reaches the log.
   EXPECT_EQ(errors_of(sine_surface + programmed_operator +
                       replace_line(rest, "preset:", "preset: \"p\\e[31m\"")),
-            "F:11:9: preset: 'p\\x1b[31m' is not allowed; allowed: paper, fast, low_latency");
+            "F:11:9: preset: 'p\\x1b[31m' is not allowed; allowed: paper, fast, egm");
 }
 
 TEST(ScenarioLoader, RejectsBadSurfaces) {
@@ -196,7 +196,7 @@ TEST(ScenarioLoader, ReportsEveryErrorInFileOrder) {
       errors_of(replace_line(sine_surface, "  width_mm:", "  width_mm: -1") + programmed_operator +
                 replace_line(rest, "preset:", "preset: 3") + "extra: 1\n"),
       "F:4:13: surface.width_mm: -1 is out of range; allowed more than 0, up to 5000 mm\n"
-      "F:11:9: preset: '3' is not allowed; allowed: paper, fast, low_latency\n"
+      "F:11:9: preset: '3' is not allowed; allowed: paper, fast, egm\n"
       "F:16:1: extra: unknown key; allowed keys: surface, operator, mode, preset, "
       "speed_mm_s, duration_s, seed, config, robot_program, planned_end");
 }

@@ -5,3 +5,5 @@ add_test(NAME harness.protocol
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/protocol_test.py)
 add_test(NAME harness.yaml_text
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/yaml_text_test.py)
+add_test(NAME harness.command_lag
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/summary_lag_test.py)

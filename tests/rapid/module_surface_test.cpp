@@ -1,8 +1,9 @@
-// The controller names rapid/ContourServer.mod uses without declaring them (data types,
+// The controller names each shipped module uses without declaring them (data types,
 // instructions, functions, predefined data, optional argument names), from the RAPID engine's
-// lexer and parser, against the documented list rapid_builtins.txt: every listed name is used
-// and every name used is listed. The world routines among them are exactly the ones the virtual
-// cell must register (abb_world.hpp); the rest the engine provides.
+// lexer and parser, against its documented list: rapid_builtins.txt for rapid/ContourServer.mod,
+// rapid_egm_builtins.txt for rapid/ContourEGM.mod. Every listed name is used and every name used
+// is listed. The world routines among them are exactly the ones the virtual cell must register
+// (abb_world.hpp), each used by one module at least; the rest the engine provides.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -26,9 +27,9 @@ std::string lower(std::string s) {
   return s;
 }
 
-/// rapid_builtins.txt: one name per line, '#' starts a comment; names are case-insensitive.
-std::set<std::string> listed_names() {
-  const std::string path = std::string(CONTOURD_SOURCE_DIR) + "/tests/rapid/rapid_builtins.txt";
+/// A list file: one name per line, '#' starts a comment; names are case-insensitive.
+std::set<std::string> listed_names(const std::string& file) {
+  const std::string path = std::string(CONTOURD_SOURCE_DIR) + "/tests/rapid/" + file;
   std::istringstream in(read_file(path));
   std::set<std::string> names;
   int number = 0;
@@ -69,10 +70,13 @@ std::set<std::string> declared_names(const r::Module& m) {
 
 /// The identifiers the module uses that it does not declare, and the optional argument names
 /// (after '\\'); record components (after '.') are the data types' own.
-std::set<std::string> external_names() {
-  const r::LexResult lex = r::tokenize(module_source(), "ContourServer.mod");
+std::set<std::string> external_names(const std::string& module = "ContourServer.mod") {
+  const std::string source = module == "ContourServer.mod"
+                                 ? module_source()
+                                 : read_file(std::string(CONTOURD_SOURCE_DIR) + "/rapid/" + module);
+  const r::LexResult lex = r::tokenize(source, module);
   EXPECT_TRUE(lex.diagnostics.empty());
-  const r::ParseResult parsed = r::parse(lex.tokens, "ContourServer.mod");
+  const r::ParseResult parsed = r::parse(lex.tokens, module);
   EXPECT_TRUE(parsed.diagnostics.empty());
   const std::set<std::string> declared = declared_names(*parsed.module);
   std::set<std::string> out;
@@ -90,19 +94,29 @@ std::set<std::string> external_names() {
   return out;
 }
 
-TEST(RapidModuleSurface, EveryNameUsedIsListedAndEveryListedNameIsUsed) {
-  const std::set<std::string> used = external_names();
-  const std::set<std::string> listed = listed_names();
+void expect_listed_exactly(const std::string& module, const std::string& list) {
+  const std::set<std::string> used = external_names(module);
+  const std::set<std::string> listed = listed_names(list);
   for (const std::string& n : used)
-    EXPECT_TRUE(listed.count(n) != 0) << n << " is used, not listed";
+    EXPECT_TRUE(listed.count(n) != 0) << module << ": " << n << " is used, not listed in " << list;
   for (const std::string& n : listed)
-    EXPECT_TRUE(used.count(n) != 0) << n << " is listed, not used";
+    EXPECT_TRUE(used.count(n) != 0)
+        << module << ": " << n << " is listed in " << list << ", not used";
+}
+
+TEST(RapidModuleSurface, EveryNameUsedIsListedAndEveryListedNameIsUsed) {
+  expect_listed_exactly("ContourServer.mod", "rapid_builtins.txt");
+}
+
+TEST(RapidModuleSurface, EveryNameTheEgmModuleUsesIsListedAndEveryListedNameIsUsed) {
+  expect_listed_exactly("ContourEGM.mod", "rapid_egm_builtins.txt");
 }
 
 TEST(RapidModuleSurface, TheWorldRoutinesAreListedAndUsed) {
-  const std::set<std::string> used = external_names();
+  std::set<std::string> used = external_names("ContourServer.mod");
+  used.merge(external_names("ContourEGM.mod"));
   for (const r::RoutineSpec& spec : rapid_world::world_specs()) {
-    EXPECT_TRUE(used.count(lower(spec.name)) != 0) << spec.name << " is not used by the module";
+    EXPECT_TRUE(used.count(lower(spec.name)) != 0) << spec.name << " is used by no module";
   }
 }
 

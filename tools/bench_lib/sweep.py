@@ -10,7 +10,7 @@ from harness import results, scenario, yaml_text
 
 from . import cell_rig
 
-PRESETS = ("paper", "fast")
+PRESETS = ("paper", "fast", "egm")
 WALL_TIME_SCENARIO_S = 30
 # Scenario time allowed per traverse, in multiples of length / set speed: the motion priority
 # can hold the mean speed at a third of the set speed or less.

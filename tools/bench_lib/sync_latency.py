@@ -34,7 +34,7 @@ def cell_binary(build_dir):
 def measure(log, repo, build_dir, workdir, quick, robot_fifo, runs_out):
     """runs_out collects the full run results (part 4 reads their /proc samples)."""
     cycles = 1000 if quick else 10000
-    period_s, delay_s = cell_rig.preset_timing(repo, "low_latency")
+    period_s, delay_s = cell_rig.preset_timing(repo, "egm")
     sources = {}
     # (name, sync source, robot interface)
     for source, sync_source, interface in (("robot", "robot", "socket"), ("timer", "timer", "socket"),
@@ -114,7 +114,7 @@ def profile(log, repo, build_dir, workdir, quick, robot_fifo):
     against the paced stand-in at 4 ms. strace slows every call: this run's latencies are not
     reported."""
     cycles = 500 if quick else 2000
-    period_s, delay_s = cell_rig.preset_timing(repo, "low_latency")
+    period_s, delay_s = cell_rig.preset_timing(repo, "egm")
     r = standin.run(log, "profile", build_dir, os.path.join(workdir, "contourd-strace-4ms"),
                     name=f"contourd robot sync {period_s * 1e3:g} ms under strace",
                     period_s=period_s, sync_delay_s=delay_s, sync_source="robot", cycles=cycles,

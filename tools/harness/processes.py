@@ -3,6 +3,7 @@ their logs, waiting for a line in a log, SIGTERM with a timeout."""
 import os
 import re
 import signal
+import socket
 import subprocess
 import time
 
@@ -34,6 +35,14 @@ def cell_argv(cell_bin, scenario_path, *, sysfs_dir, truth_path, clock, options=
     potentiometers' sysfs tree and the ground truth; `options` follow."""
     return [cell_bin, "--scenario", scenario_path, "--sysfs-dir", sysfs_dir, "--port", "0",
             "--truth", truth_path, "--clock", clock, *options]
+
+
+def free_udp_port():
+    """A UDP port on 127.0.0.1 that nothing holds now (for contourd's robot.egm.port: the cell's
+    UdpUc device must know it before contourd binds it)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 
 
 def wait_for_line(log_path, pattern, proc, timeout_s, poll_s=0.02):

@@ -56,7 +56,7 @@ def test_signal(config_lines):
     return axis, frequency
 
 
-def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None):
+def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None, egm_port=None):
     """The text of the daemon config for this run: the scenario's config with its choices. With
     the lockstep clock the daemon reads its sensors as soon as the sync comes (cycle.sync_delay_s
     0, when the config has the key): the cell holds each status frame back until its sensor files
@@ -81,6 +81,8 @@ def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None):
     put("sensors.sysfs_root", sysfs_root)
     put("robot.host", "127.0.0.1")
     put("robot.port", str(port))
+    if egm_port is not None and yaml_text.get_value(lines, "robot.egm.port") is not None:
+        put("robot.egm.port", str(egm_port))
     put("telemetry.csv_path", csv_path)
     put("motion.mode", scenario["mode"])
     if speed > 0:
@@ -143,10 +145,13 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
     run_csv = os.path.join(out, results.RUN_CSV)
     truth_csv = os.path.join(out, results.TRUTH_CSV)
     result_json = os.path.join(out, results.RESULT_JSON)
+    # The cell's EGM device streams to this port (an EGM preset; a socket one ignores it).
+    egm_port = processes.free_udp_port()
     cell = processes.start(
         processes.cell_argv(cell_bin, scenario_path, sysfs_dir=sysfs, truth_path=truth_csv,
                             clock=clock,
-                            options=["--accept-timeout-s", "30", "--result", result_json] +
+                            options=["--accept-timeout-s", "30", "--result", result_json,
+                                     "--egm-port", str(egm_port)] +
                             (["--robot-program", robot_program] if robot_program else [])),
         cell_log)
     daemon = None
@@ -162,7 +167,8 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
             raise Failure(f"contour-cell did not start:\n{processes.tail(cell_log)}")
         config_path = os.path.join(out, "contourd.yaml")
         with open(config_path, "w", encoding="utf-8") as f:
-            f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv, clock))
+            f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv, clock,
+                                  egm_port))
         check = subprocess.run([daemon_bin, "--check-config", config_path],
                                capture_output=True, text=True)
         if check.returncode != 0:

@@ -69,6 +69,47 @@ def step_figures(track, truth, axis, half_period_s):
     return results
 
 
+LAG_SEARCH_S = 2.0  # longest lag looked for (the paper measured 800 ms)
+
+
+def command_lag_s(truth):
+    """The lag from command to motion, measured on the run's ground truth: the time shift L that
+    best aligns the executed TCP path with the commanded one, min over L of the mean of
+    |exec(t) - cmd(t - L)|^2 over the rows after the first L of the run (cmd interpolated in
+    time), found on a 10 ms grid and refined to 1 ms. The commanded position is what the robot
+    reports it took (the socket module's last target, EGM's last reference), so L is the robot's
+    own lag, from taking a command to the TCP being there. Lags up to LAG_SEARCH_S, or half the
+    run when it is shorter, are looked for. None when the TCP did not move: no lag to see."""
+    t = [float(r["t_s"]) for r in truth]
+    cmd = [(float(r["cmd_x_mm"]), float(r["cmd_y_mm"]), float(r["cmd_z_mm"])) for r in truth]
+    ex = [(float(r["exec_x_mm"]), float(r["exec_y_mm"]), float(r["exec_z_mm"])) for r in truth]
+    if len(t) < 3 or t[-1] <= t[0]:
+        return None
+    search_s = min(LAG_SEARCH_S, 0.5 * (t[-1] - t[0]))
+    travel = max(sum((a - b) ** 2 for a, b in zip(p, ex[0])) for p in ex) ** 0.5
+    if travel < 1.0:
+        return None
+    first = next(i for i, x in enumerate(t) if x >= t[0] + search_s)
+
+    def cost(lag):
+        j, total = 0, 0.0
+        for i in range(first, len(t)):
+            want = t[i] - lag
+            while j + 1 < len(t) and t[j + 1] <= want:
+                j += 1
+            if j + 1 < len(t) and t[j + 1] > t[j]:
+                a = min(1.0, max(0.0, (want - t[j]) / (t[j + 1] - t[j])))
+                c = [p + a * (q - p) for p, q in zip(cmd[j], cmd[j + 1])]
+            else:
+                c = cmd[j]
+            total += sum((e - x) ** 2 for e, x in zip(ex[i], c))
+        return total / (len(t) - first)
+
+    coarse = min(range(0, int(search_s * 100) + 1), key=lambda k: cost(k / 100.0))
+    fine = min(range(max(0, coarse * 10 - 10), coarse * 10 + 11), key=lambda k: cost(k / 1000.0))
+    return fine / 1000.0
+
+
 def fraction(part, whole):
     return round(part / whole, 4) if whole else 0.0
 
@@ -100,6 +141,8 @@ def summarize(scenario, run, truth, verdict, test_axis, test_frequency_hz, clock
         "set_speed_mm_s": scenario["speed_mm_s"],
         "mean_speed_mm_s": round(distance / duration, 2) if duration > 0 else 0.0,
         "distance_mm": round(distance, 1),
+        "command_lag_ms": (None if (lag := command_lag_s(truth)) is None
+                           else round(lag * 1000.0)),
         "contact_fraction": fraction(verdict["contact_steps"], steps),
         "within_range_fraction": fraction(verdict["in_range_steps"], steps),
         "flat_fraction": fraction(verdict["flat_steps"], steps),

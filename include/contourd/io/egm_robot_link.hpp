@@ -84,8 +84,6 @@ class EgmRobotLink final : public RobotLink {
   const char* last_error() const override;
   RobotCondition condition() const override;
 
-  /// The newest EgmRobot as decoded (empty before the first).
-  const protocol::egm::RobotMessage& latest_message() const;
   /// The planned pose the last send() sent (or the session's start).
   const EgmPose& planned() const;
   /// The local UDP port (options.port, or the one the kernel chose for 0).

@@ -46,11 +46,12 @@ enum class ErrorCode : int {
   ERR_SOCK_STATE,  ///< a socket instruction in the wrong socket state
   ERR_RCVDATA,
   // Added by the engine (appended: the values above keep their places).
-  ERR_ALRDYCNT,   ///< CONNECT: the interrupt variable is already connected
-  ERR_ARGNOTPER,  ///< an optional parameter that is not present was used
-  ERR_EXCRTYMAX,  ///< RETRY: the maximum number of retries was exceeded
-  ERR_ILLRAISE,   ///< RAISE: the error number is not 1..90 nor a predefined ERR_ constant
-  ERR_UNKINO,     ///< ITimer, ISleep, IWatch: the interrupt is not connected
+  ERR_ALRDYCNT,    ///< CONNECT: the interrupt variable is already connected
+  ERR_ARGNOTPER,   ///< an optional parameter that is not present was used
+  ERR_EXCRTYMAX,   ///< RETRY: the maximum number of retries was exceeded
+  ERR_ILLRAISE,    ///< RAISE: the error number is not 1..90 nor a predefined ERR_ constant
+  ERR_UNKINO,      ///< ITimer, ISleep, IWatch: the interrupt is not connected
+  ERR_UDPUC_COMM,  ///< EGM: no message from the sensor within EGMSetupUC's \CommTimeout
 };
 const char* to_string(ErrorCode e);
 

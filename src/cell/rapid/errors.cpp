@@ -51,6 +51,8 @@ const char* to_string(ErrorCode e) {
       return "ERR_ILLRAISE";
     case ErrorCode::ERR_UNKINO:
       return "ERR_UNKINO";
+    case ErrorCode::ERR_UDPUC_COMM:
+      return "ERR_UDPUC_COMM";
   }
   return "ERR_?";
 }
@@ -58,7 +60,7 @@ const char* to_string(ErrorCode e) {
 const std::vector<ErrorCode>& all_error_codes() {
   static const std::vector<ErrorCode> codes = [] {
     std::vector<ErrorCode> v;
-    for (int i = 0; i <= static_cast<int>(ErrorCode::ERR_UNKINO); ++i) {
+    for (int i = 0; i <= static_cast<int>(ErrorCode::ERR_UDPUC_COMM); ++i) {
       v.push_back(static_cast<ErrorCode>(i));
     }
     return v;
@@ -70,7 +72,7 @@ int errnum_of(ErrorCode code) { return first_predefined_errnum + static_cast<int
 
 std::optional<ErrorCode> error_code_of(int errnum) {
   const int i = errnum - first_predefined_errnum;
-  if (i < 0 || i > static_cast<int>(ErrorCode::ERR_UNKINO)) return std::nullopt;
+  if (i < 0 || i > static_cast<int>(ErrorCode::ERR_UDPUC_COMM)) return std::nullopt;
   return static_cast<ErrorCode>(i);
 }
 

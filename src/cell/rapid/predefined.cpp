@@ -53,6 +53,22 @@ PredefinedData::PredefinedData(const TypeTable& types) {
     constant(to_string(code), types.errnum(), num(static_cast<float>(errnum_of(code))));
   }
 
+  // Externally Guided Motion. The manual gives names, not numbers: these are the engine's, in the
+  // order programs compare them (EGMGetState(id) <= EGM_STATE_CONNECTED).
+  const auto symbols = [&](const char* type, std::initializer_list<const char*> names) {
+    const Type& t = *types.find(type);
+    float value = 1;
+    for (const char* name : names) constant(name, t, num(value++));
+  };
+  symbols("egmstate", {"EGM_STATE_DISCONNECTED", "EGM_STATE_CONNECTED", "EGM_STATE_RUNNING"});
+  symbols("egmframetype", {"EGM_FRAME_BASE", "EGM_FRAME_TOOL", "EGM_FRAME_WOBJ", "EGM_FRAME_WORLD",
+                           "EGM_FRAME_JOINT"});
+  symbols("egmstopmode", {"EGM_STOP_HOLD", "EGM_STOP_RAMP_DOWN"});
+  // The one mechanical unit, the IRB2400 (EGMSetupUC's MecUnit).
+  Handle rob_1;
+  rob_1.id = 1;
+  constant("ROB_1", *types.find("mecunit"), Value(std::string("mecunit"), rob_1));
+
   // speeddata [v_tcp, v_ori, v_leax, v_reax]; vmax's v_tcp is this engine's choice (README).
   const Type& speed = *types.find("speeddata");
   for (int v : {5,   10,  20,  30,   40,   50,   60,   80,   100,  150,  200,  300, 400,

@@ -53,12 +53,16 @@ TypeTable::TypeTable() {
   add("inttypes", TypeKind::num, {}, num_);
   add("byte", TypeKind::num, {}, num_);
   add("dionum", TypeKind::num, {}, num_);
+  // Externally Guided Motion's symbolic values (EGM_STATE_..., EGM_FRAME_..., EGM_STOP_...).
+  add("egmstate", TypeKind::num, {}, num_);
+  add("egmframetype", TypeKind::num, {}, num_);
+  add("egmstopmode", TypeKind::num, {}, num_);
   // Non-value types.
   add("rawbytes", TypeKind::rawbytes);
   add("clock", TypeKind::clock);
   intnum_ = add("intnum", TypeKind::handle);
-  for (const char* h :
-       {"socketdev", "signaldi", "signaldo", "signalgi", "signalgo", "signalai", "signalao"}) {
+  for (const char* h : {"socketdev", "signaldi", "signaldo", "signalgi", "signalgo", "signalai",
+                        "signalao", "egmident", "mecunit"}) {
     add(h, TypeKind::handle);
   }
   // The predefined records (RAPID reference manual, data types), components in order.
@@ -87,6 +91,7 @@ TypeTable::TypeTable() {
        {"ufmec", string_},
        {"uframe", pose_},
        {"oframe", pose_}});
+  add("egm_minmax", TypeKind::record, {{"min", n}, {"max", n}});
   add("speeddata", TypeKind::record, {{"v_tcp", n}, {"v_ori", n}, {"v_leax", n}, {"v_reax", n}});
   add("zonedata", TypeKind::record,
       {{"finep", bool_},
