@@ -143,6 +143,7 @@ void Cell::take_egm_datagram(std::span<const std::byte> bytes) {
     return;
   }
   ++egm_replies_;
+  last_egm_reply_s_ = t_s();
   egm_unanswered_ = false;
   controller_->egm().take_reference(r->tcp, r->seqno, t_s());
 }

@@ -120,6 +120,11 @@ class Cell final : private ProgramOutput {
   bool egm_reply_due() const { return egm_unanswered_ && step_ >= command_arrival_step(); }
   /// EgmSensor datagrams taken, and those that were not one the cell could take.
   std::uint64_t egm_replies() const { return egm_replies_; }
+  /// EGM: the PC has not answered for `timeout_s` of controller time, since its last answer or,
+  /// before the first, since the start: it is gone.
+  bool egm_pc_gone(double timeout_s) const {
+    return t_s() - (egm_replies_ > 0 ? last_egm_reply_s_ : 0.0) > timeout_s;
+  }
   std::uint64_t egm_bad_datagrams() const { return egm_bad_; }
   /// A new EgmRobot (the next seqno) for now, sent at once by the clock.
   std::vector<std::byte> fresh_egm_message();
@@ -203,6 +208,7 @@ class Cell final : private ProgramOutput {
   std::array<Outgoing, max_pending> outgoing_{};
   bool egm_unanswered_ = false;
   std::uint64_t egm_replies_ = 0;
+  double last_egm_reply_s_ = 0.0;
   std::uint64_t egm_bad_ = 0;
   double egm_bad_logged_s_ = -1.0;
   std::size_t outgoing_count_ = 0;

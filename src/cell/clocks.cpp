@@ -126,6 +126,10 @@ ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_
         egm_silent = false;
         cell.run_program();
       }
+      if (cell.egm_pc_gone(accept_timeout_s)) {
+        result.reason = EndReason::client_closed;
+        return result;
+      }
     }
     result.reason = cell.end_step();
     if (!send_due(cell, server, egm) && server.connected()) server.close_client();
@@ -168,7 +172,13 @@ ClockResult run_realtime(Cell& cell, RobotServer& server, double accept_timeout_
       server.receive(0.0, cell.program_receive_bytes());
       cell.run_program();
     }
-    if (egm != nullptr && take_egm(cell, *egm)) cell.run_program();
+    if (egm != nullptr) {
+      if (take_egm(cell, *egm)) cell.run_program();
+      if (cell.egm_pc_gone(accept_timeout_s)) {
+        result.reason = EndReason::client_closed;
+        return result;
+      }
+    }
     result.reason = cell.end_step();
     if (!send_due(cell, server, egm) && server.connected()) server.close_client();
     if (result.reason != EndReason::running) return result;

@@ -10,7 +10,8 @@ import unittest
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from bench_lib import alloc_count, daemon_rig, goals, stats, sweep, wake_trace, wakeup  # noqa: E402
+from bench_lib import (alloc_count, daemon_rig, goals, report_md, stats, sweep,  # noqa: E402
+                       wake_trace, wakeup)
 
 
 class StatsTest(unittest.TestCase):
@@ -275,6 +276,48 @@ class GoalsTest(unittest.TestCase):
         self.assertIn("cyclictest's slowest 1 % (1 of 50 wake-ups, from 207 µs)",
                       rows[1]["reason"])
         self.assertEqual(rows[0]["reason"], "")
+
+class InterfacesTest(unittest.TestCase):
+    """The socket and EGM interfaces side by side, from one run's sweep and sync-to-command."""
+
+    @staticmethod
+    def speeds(lag_at_100, top, mean_at_top):
+        return [{"speed_mm_s": 100, "result": "kept", "mean_speed_mm_s": 70.0,
+                 "command_lag_ms": lag_at_100},
+                {"speed_mm_s": top, "result": "kept", "mean_speed_mm_s": mean_at_top}]
+
+    def test_each_interface_from_its_own_runs(self):
+        late = {"n": 10, "min": 1, "p50": 20, "p99": 90, "max": 300}
+        r = {"speed_sweep": {"status": "ok", "presets": {
+                 "paper": {"highest_kept_mm_s": 150, "speeds": self.speeds(739, 150, 36.6)},
+                 "fast": {"highest_kept_mm_s": 250, "speeds": self.speeds(72, 250, 145.7)},
+                 "egm": {"highest_kept_mm_s": 250, "speeds": self.speeds(57, 250, 153.1)}}},
+             "sync_to_command": {"status": "ok", "period_ms": 4.0, "sources": {
+                 "robot": {"sync_to_send_us": dict(late, p99=140)},
+                 "egm": {"sync_to_send_us": dict(late, p99=130)},
+                 "cell_fast": {"period_ms": 20.0, "sync_to_send_us": dict(late, p99=500)},
+                 "cell_egm": {"status": "failed", "reason": "x"}}}}
+        rows = dict(report_md.interface_rows(r))
+        lag = next(v for k, v in rows.items() if k.startswith("lag"))
+        self.assertEqual(lag, ["739 ms", "72 ms", "57 ms"])
+        top = next(v for k, v in rows.items() if k.startswith("highest"))
+        self.assertEqual(top, ["150 mm/s (mean 36.6 mm/s)", "250 mm/s (mean 145.7 mm/s)",
+                               "250 mm/s (mean 153.1 mm/s)"])
+        cell = next(v for k, v in rows.items() if "virtual cell" in k)
+        self.assertEqual(cell, ["-", "500 µs at 20 ms", "-"])
+        stand_in = next(v for k, v in rows.items() if "stand-in" in k)
+        self.assertEqual(stand_in, ["-", "140 µs at 4 ms", "130 µs at 4 ms"])
+
+    def test_a_preset_the_sweep_did_not_run_is_not_measured(self):
+        r = {"speed_sweep": {"status": "ok", "presets": {
+                "paper": {"highest_kept_mm_s": 0, "speeds": []}}},
+             "sync_to_command": {"status": "failed"}}
+        rows = dict(report_md.interface_rows(r))
+        top = next(v for k, v in rows.items() if k.startswith("highest"))
+        self.assertEqual(top, ["0 mm/s", "not measured", "not measured"])
+        self.assertEqual(report_md.interface_rows({"speed_sweep": {"status": "failed"},
+                                                   "sync_to_command": {"status": "failed"}}), [])
+
 
 if __name__ == "__main__":
     unittest.main()

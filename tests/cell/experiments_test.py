@@ -2,7 +2,8 @@
 """The paper's experiments, rerun in lockstep against the virtual cell, asserted from the
 ground truth of summary.json (issue 5):
 
-- static step tests per axis (paper 5.1): overshoot < 10 %, no secondary overshoot;
+- static step tests per axis (paper 5.1): overshoot < 10 %, no secondary overshoot; the dz step
+  again with EGM, rising faster;
 - dynamic test on the paper's object at 75 and 100 mm/s (paper 5.2): the run completes (the
   plate reaches the far end), contact, range and flatness kept at every physics step, no fault;
 - a 4 mm drop across the path at 75 mm/s: the landing does not stop the robot, the run completes;
@@ -19,6 +20,7 @@ ground truth of summary.json (issue 5):
     experiments_test.py SOURCE_DIR BUILD_DIR
 """
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -34,11 +36,12 @@ SOURCE, BUILD = sys.argv[1], sys.argv[2]
 WORK = tempfile.mkdtemp(prefix="contourd-experiments-")
 
 
-def run(scenario, out_name=None, may_end_early=False):
-    """tools/run-scenario on tools/scenarios/SCENARIO.yaml in lockstep: (summary, out dir). A run
-    that ends before its planned end (exit 3) is a failure unless `may_end_early`."""
+def run(scenario, out_name=None, may_end_early=False, clock="lockstep"):
+    """tools/run-scenario on tools/scenarios/SCENARIO.yaml in lockstep (or `clock`): (summary,
+    out dir). A run that ends before its planned end (exit 3) is a failure unless
+    `may_end_early`."""
     out = os.path.join(WORK, out_name or scenario)
-    result = subprocess.run(scenarios.command(paths.scenario(scenario), out, BUILD, "lockstep"),
+    result = subprocess.run(scenarios.command(paths.scenario(scenario), out, BUILD, clock),
                             capture_output=True, text=True, timeout=300)
     if result.returncode != 0 and not (may_end_early and result.returncode == EXIT_INCOMPLETE):
         raise AssertionError(f"run-scenario {scenario} failed ({result.returncode}):\n"
@@ -57,6 +60,7 @@ class StaticStepTests(unittest.TestCase):
         self.assertEqual(s["contact_fraction"], 1.0)
         self.assertEqual(s["flat_fraction"], 1.0, "the plate stays flat on the surface")
         self.assertEqual(s["faults"], 0)
+        return s
 
     def test_dz(self):
         self.check("step-dz")
@@ -66,6 +70,12 @@ class StaticStepTests(unittest.TestCase):
 
     def test_theta_y(self):
         self.check("step-theta-y")
+
+    def test_dz_with_egm(self):
+        # The same step through EGM (4 ms, tens of ms of lag): the same criteria, a faster rise.
+        egm = self.check("step-dz-egm")
+        paper, _ = run("step-dz", "step-dz-paper-rise")
+        self.assertLess(egm["rise_time_s"], paper["rise_time_s"])
 
 
 def stroke_mm():
@@ -138,6 +148,28 @@ class DynamicTests(unittest.TestCase):
 
     def test_100_mm_s_without_compensation_drives_the_shaft_to_its_end_stop(self):
         self.check_end_stop_within_20_cycles("dynamic-100-manual")
+
+
+class RealTimeEgm(unittest.TestCase):
+    def test_the_paper_object_at_100_mm_s_in_real_time(self):
+        # contourd on its own clock, 4 ms, against the cell paced to the wall clock. What holds
+        # on any machine: contact and range at every physics step (a late answer leaves the
+        # robot at its last reference), EGM streaming and answered. On an idle machine the run
+        # reaches the far end; on a loaded one a late cycle may latch a fault that stops the
+        # tangential motion, and then the run must say so.
+        s, out = run("dynamic-100-egm", "dynamic-100-egm-realtime", may_end_early=True,
+                     clock="realtime")
+        self.assertEqual(s["clock"], "realtime")
+        self.assertEqual(s["contact_fraction"], 1.0)
+        self.assertEqual(s["within_range_fraction"], 1.0)
+        with open(os.path.join(out, "cell.log"), encoding="utf-8") as f:
+            log = f.read()
+        m = re.search(r"EGM: (\d+) EgmRobot sent \(0 refused\), (\d+) EgmSensor taken, "
+                      r"0 datagrams ignored, 0 from elsewhere", log)
+        self.assertIsNotNone(m, log)
+        self.assertGreater(int(m.group(2)), 0.9 * int(m.group(1)))
+        if not s["completed"]:
+            self.assertGreater(s["faults"], 0, f"ended with {s['end']} and no fault latched")
 
 
 class Busy:

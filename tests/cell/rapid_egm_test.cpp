@@ -170,8 +170,8 @@ TEST(ContourEgm, RampsTheCorrectionInAtTheStartOfASession) {
 }
 
 TEST(ContourEgm, ASilentPcStopsTheSessionAndTheNextStartsByItself) {
-  // The cell waits 0.2 s of real time for an answer, then lets simulated time run on.
-  EgmSession s(3.0, {}, 0.2);
+  // The cell waits 1 s of real time for an answer, then lets simulated time run on.
+  EgmSession s(3.0, {}, 1.0);
   Robot r = s.exchange();
   Pose last_reference = r.planned;
   while (r.tm_ms < 300) {

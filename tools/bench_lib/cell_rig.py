@@ -19,6 +19,12 @@ def preset_timing(repo, preset):
             float(yaml_text.scalar(text, "lockstep.sensor_read_s", path)))
 
 
+def preset_interface(repo, preset):
+    """robot.interface of a cell preset: socket or egm."""
+    path = os.path.join(repo, "config", f"cell-{preset}.yaml")
+    return yaml_text.scalar(open(path).read(), "robot.interface", path)
+
+
 def preset_overrides(repo, preset):
     """The daemon settings a cell preset dictates: its cycle and sensing delay, from
     config/cell-<preset>.yaml. (The per-cycle limits are the RAPID module's; the shipped daemon
@@ -69,13 +75,20 @@ def run(log, part, repo, build_dir, cell_bin, workdir, *, preset, cycles, name, 
     scenario_path = os.path.join(workdir, "scenario.yaml")
     cell_log = os.path.join(workdir, "contour-cell.log")
     duration_s = round(cycles * period_s * 3 + 30)
+    # EGM: the cell's UdpUc device streams to this port; the cell ends 5 s after contourd's last
+    # answer (the socket preset's cell ends when its client closes the connection).
+    egm = preset_interface(repo, preset) == "egm"
+    egm_port = processes.free_udp_port()
 
     def config_for(port, csv_path):
-        return daemon_config(repo, preset, {
+        overrides = {
             "cycle.overrun_fault_streak": 100000, "motion.mode": "shared",
             "sensors.sysfs_root": sysfs, "robot.port": port, "telemetry.csv_path": csv_path,
             "telemetry.queue_capacity": 16384, "realtime.sched_fifo": "true",
-            "realtime.priority": 80, "realtime.lock_memory": "true"})
+            "realtime.priority": 80, "realtime.lock_memory": "true"}
+        if egm:
+            overrides["robot.egm.port"] = egm_port
+        return daemon_config(repo, preset, overrides)
 
     with open(cfg_path, "w") as f:  # the scenario names it; the port is known once the cell runs
         f.write(config_for(11020, os.path.join(workdir, "telemetry.csv")))
@@ -86,7 +99,8 @@ def run(log, part, repo, build_dir, cell_bin, workdir, *, preset, cycles, name, 
                                truth_path=os.path.join(workdir, "truth.csv"), clock="realtime",
                                options=["--preset", preset, "--config-dir",
                                         os.path.join(repo, "config"), "--quiet",
-                                        "--accept-timeout-s", "30"])
+                                        "--accept-timeout-s", "5" if egm else "30",
+                                        "--egm-port", str(egm_port)])
     cell = processes.start(argv, cell_log, popen=lambda argv, **kwargs: log.popen(
         part, argv, note=f"{note}: the virtual cell".strip(": "), **kwargs))
     try:
@@ -96,7 +110,7 @@ def run(log, part, repo, build_dir, cell_bin, workdir, *, preset, cycles, name, 
                                 robot=None, external_port=port, daemon_args=daemon_args,
                                 note=note)
         try:
-            cell.wait(timeout=30)  # it ends once its client is gone
+            cell.wait(timeout=30)  # it ends once its client is gone (EGM: silent for 5 s)
         except subprocess.TimeoutExpired:
             cell.send_signal(signal.SIGTERM)
             cell.wait(timeout=10)

@@ -8,7 +8,8 @@ def _cell(value):
 
 SOURCE_NAMES = {"robot": "robot status frame (paced stand-in, socket interface)",
                 "timer": "timer", "egm": "EgmRobot message (paced EGM stand-in, EGM interface)",
-                "cell_fast": "virtual cell, fast preset"}
+                "cell_fast": "virtual cell, fast preset",
+                "cell_egm": "virtual cell, egm preset (EGM)"}
 
 
 def _table(header, rows):
@@ -165,12 +166,14 @@ def _sync(p):
             extra.append(f"- {name}, seen from the robot's side of the socket (status frame "
                          "written → command read, minus the delay): "
                          f"p50 {r['p50']} µs, p99 {r['p99']} µs, max {r['max']} µs.")
-        if key == "cell_fast":
+        if key in ("cell_fast", "cell_egm"):
             c = s["cyclictest_beside_cell_us"]
+            how = ("frames without MOTION, acknowledged by the cell after their move time"
+                   if key == "cell_fast" else
+                   "references that hold the robot where it is, one per EgmRobot")
             extra.append(
                 f"- {name}: contourd `{' '.join(s['daemon_args'])}` configured from "
-                f"`{s['daemon_config_base']}` (frames without MOTION, acknowledged by the cell "
-                "after their move time). The cell's last word: "
+                f"`{s['daemon_config_base']}` ({how}). The cell's last word: "
                 f"`{s['cell_summary']}`. cyclictest at the same interval and priority, run "
                 f"beside a second such run: p50 {c['p50']} µs, p99 {c['p99']} µs, max "
                 f"{c['max']} µs (n {c['n']}): what any SCHED_FIFO thread gets here while the "
@@ -328,6 +331,7 @@ def render(r):
         f"`{r['build_dir']}`, in {r['elapsed_s']:.0f} s. Nothing here is typed by hand.",
         _machine(r),
         _goals(r),
+        _interfaces(r),
         _control_cost(r["control_cost"]),
         _wakeup(r["wakeup"]),
         _sync(r["sync_to_command"]),
@@ -343,9 +347,73 @@ def _pct(s):
     return f"{s['p50']} / {s['p99']} / {s['max']}"
 
 
+# The robot interfaces compared: (heading, cell preset, stand-in sync source at 4 ms).
+INTERFACES = (("socket, paper timing (150 ms)", "paper", None),
+              ("socket, fast (20 ms)", "fast", "robot"),
+              ("EGM (4 ms)", "egm", "egm"))
+LAG_SPEED_MM_S = 100
+
+
+def interface_rows(r):
+    """The socket and EGM interfaces side by side, from this run's sweep and sync-to-command:
+    [(measure, one value per INTERFACES entry)]; [] when neither part ran."""
+    sweep = r.get("speed_sweep", {})
+    sync = r.get("sync_to_command", {})
+    presets = sweep.get("presets", {}) if sweep.get("status") == "ok" else {}
+    sources = sync.get("sources", {}) if sync.get("status") == "ok" else {}
+    if not presets and not sources:
+        return []
+
+    def swept(preset, what):
+        p = presets.get(preset)
+        if p is None:
+            return "not measured"
+        if what == "highest":
+            top = p["highest_kept_mm_s"]
+            row = next((x for x in p["speeds"] if x["speed_mm_s"] == top), {})
+            return (f"{top} mm/s (mean {row['mean_speed_mm_s']} mm/s)"
+                    if "mean_speed_mm_s" in row else f"{top} mm/s")
+        row = next((x for x in p["speeds"] if x["speed_mm_s"] == LAG_SPEED_MM_S), {})
+        lag = row.get("command_lag_ms")
+        return f"{lag} ms" if lag is not None else "not measured"
+
+    def p99(key):
+        src = sources.get(key) if key else None
+        if not src or src.get("status", "ok") != "ok":
+            return "-"
+        period = src.get("period_ms", sync.get("period_ms"))
+        return f"{src['sync_to_send_us']['p99']} µs at {period:g} ms"
+
+    return [
+        (f"lag from command to motion, paper object at {LAG_SPEED_MM_S} mm/s (the shift that "
+         "best aligns the executed TCP path with the commanded one, on the cell's truth)",
+         [swept(p, "lag") for _, p, _ in INTERFACES]),
+        ("highest set speed with contact and range kept, paper object (speed sweep)",
+         [swept(p, "highest") for _, p, _ in INTERFACES]),
+        ("sync-to-command p99 against the virtual cell, real time",
+         [p99(f"cell_{p}") if p != "paper" else "-" for _, p, _ in INTERFACES]),
+        ("sync-to-command p99 against the paced stand-in (kernel receive time to the answer)",
+         [p99(s) for _, _, s in INTERFACES]),
+    ]
+
+
+def _interfaces(r):
+    rows = interface_rows(r)
+    head = "## The robot interfaces side by side (issue 13)\n\n"
+    if not rows:
+        return head + "Not measured: neither the speed sweep nor sync-to-command ran."
+    return head + ("From this run's speed sweep (part 5) and sync-to-command (part 3):\n\n" +
+                   _table(["measure"] + [h for h, _, _ in INTERFACES], [[m] + v for m, v in rows]))
+
+
 def render_summary(r):
     """The headline figures as one table (for the README's Performance section)."""
     text = summary_head(r) + "\n\n" + _table(("measure", "value"), summary_rows(r)) + "\n"
+    rows = interface_rows(r)
+    if rows:
+        text += ("\nThe robot interfaces side by side, judged on this run:\n\n" +
+                 _table(["measure"] + [h for h, _, _ in INTERFACES],
+                        [[m] + v for m, v in rows]) + "\n")
     if r.get("goals"):
         text += ("\nGoals of the fast path (issue 12), judged on this run:\n\n" +
                  _table(("measure", "goal", "this run", "met", "why not, as this run measured it"),

@@ -87,7 +87,8 @@ def _one_speed(log, repo, build_dir, workdir, preset, speed, scenario):
     row.update(result=result, wall_s=round(wall_s, 2),
                **{k: summary[k] for k in ("contact_fraction", "within_range_fraction",
                                           "mean_speed_mm_s", "distance_mm", "faults", "overruns",
-                                          "cycles", "completed", "end") if k in summary})
+                                          "cycles", "completed", "end", "command_lag_ms")
+                  if k in summary})
     return row
 
 

@@ -1,7 +1,8 @@
 """Part 3: from the sync event to the command frame written on the socket, the configured delay
 excluded (the CSV's sync_to_send_us), at 4 ms: the robot's status frames as the sync (paced
 stand-in), the timer, EGM (each EgmRobot of the paced EGM stand-in is the sync; kernel receive
-time to the EgmSensor's sendto), and the virtual cell's fast preset when it is built. With the
+time to the EgmSensor's sendto), and the virtual cell's fast (socket, 20 ms) and egm (EGM, 4 ms)
+presets when it is built. With the
 per-stage breakdown of the cycle and, against the paced stand-in, the same interval seen from
 the robot's side of the socket."""
 import os
@@ -48,31 +49,32 @@ def measure(log, repo, build_dir, workdir, quick, robot_fifo, runs_out):
         runs_out[f"{source}_4ms"] = r
         sources[source] = _latency(r)
     cell = cell_binary(build_dir)
-    if cell is not None:
-        sources["cell_fast"] = _cell(log, repo, build_dir, cell, workdir, cycles)
-    else:
-        sources["cell_fast"] = {
-            "status": "not_run",
-            "reason": f"no contour-cell in {os.path.join(build_dir, 'bin')} "
-                      "(the virtual cell is not built)"}
+    for preset in ("fast", "egm"):
+        if cell is not None:
+            sources[f"cell_{preset}"] = _cell(log, repo, build_dir, cell, workdir, cycles, preset)
+        else:
+            sources[f"cell_{preset}"] = {
+                "status": "not_run",
+                "reason": f"no contour-cell in {os.path.join(build_dir, 'bin')} "
+                          "(the virtual cell is not built)"}
     return {"status": "ok", "period_ms": period_s * 1e3, "sync_delay_ms": delay_s * 1e3,
             "cycles": cycles, "budget_us": BUDGET_US, "sources": sources}
 
 
-def _cell(log, repo, build_dir, cell, workdir, cycles):
-    """contourd --dry-run against the cell's fast preset (the RAPID socket module at 20 ms, the
-    shortest move time it accepts) in real time (frames without MOTION: the robot acknowledges
-    each after its move time, so the pace is the preset's while the tool stays put), then the
-    same again with cyclictest running beside them: how late any SCHED_FIFO thread wakes on this
-    machine while the cell's physics runs. The 4 ms figures above come from the paced stand-in:
-    no socket program runs a 4 ms cycle (the 4 ms cell preset needs EGM)."""
-    period_s, _ = cell_rig.preset_timing(repo, "fast")
+def _cell(log, repo, build_dir, cell, workdir, cycles, preset):
+    """contourd --dry-run against the cell in real time: the fast preset (the RAPID socket module
+    at 20 ms, the shortest move time it accepts; frames without MOTION: the robot acknowledges
+    each after its move time, so the pace is the preset's while the tool stays put) or the egm
+    preset (rapid/ContourEGM.mod, an EgmRobot every 4 ms; references that hold the robot where it
+    is); then the same again with cyclictest running beside them: how late any SCHED_FIFO thread
+    wakes on this machine while the cell's physics runs."""
+    period_s, _ = cell_rig.preset_timing(repo, preset)
     try:
         r = cell_rig.run(log, "sync_to_command", repo, build_dir, cell,
-                         os.path.join(workdir, "contourd-cell-fast"),
-                         preset="fast", cycles=cycles, daemon_args=["--dry-run"],
-                         name="contourd against contour-cell fast",
-                         note="virtual cell, fast preset")
+                         os.path.join(workdir, f"contourd-cell-{preset}"),
+                         preset=preset, cycles=cycles, daemon_args=["--dry-run"],
+                         name=f"contourd against contour-cell {preset}",
+                         note=f"virtual cell, {preset} preset")
         out = dict(_latency(r), status="ok", period_ms=period_s * 1e3, daemon_args=["--dry-run"],
                    daemon_config_base=r["daemon_config_base"],
                    cell_exit=r["cell_exit"], cell_watchdog_trips=r["cell_watchdog_trips"],
@@ -93,9 +95,9 @@ def _cell(log, repo, build_dir, cell, workdir, cycles):
         t.start()
         try:
             cell_rig.run(log, "sync_to_command", repo, build_dir, cell,
-                         os.path.join(workdir, "contourd-cell-fast-beside"),
-                         preset="fast", cycles=cycles, daemon_args=["--dry-run"],
-                         name="contourd against contour-cell fast, cyclictest beside",
+                         os.path.join(workdir, f"contourd-cell-{preset}-beside"),
+                         preset=preset, cycles=cycles, daemon_args=["--dry-run"],
+                         name=f"contourd against contour-cell {preset}, cyclictest beside",
                          note="virtual cell again, cyclictest beside")
         finally:
             t.join()
