@@ -111,6 +111,9 @@ ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_
       cell.run_program();
     }
     if (egm != nullptr) {
+      // Datagrams are taken at the simulated instant the answer is due, however early they came
+      // in real time (or, once the PC fell silent, whenever they come).
+      bool take = egm_silent;
       if (!egm_silent && cell.egm_reply_due()) {
         // contourd's answer to the last EgmRobot is due: wait for it in real time (bounded).
         const bool answered = cell.egm_replies() == 0
@@ -121,8 +124,9 @@ ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_
           return result;
         }
         egm_silent = !answered;
+        take = true;
       }
-      if (take_egm(cell, *egm)) {
+      if (take && take_egm(cell, *egm)) {
         egm_silent = false;
         cell.run_program();
       }
