@@ -4,6 +4,7 @@ add_library(contourd_control STATIC
   motion_priority.cpp
   vector_integration.cpp
   control_law.cpp
-  tool_pose.cpp)
+  tool_pose.cpp
+  surface_fit.cpp)
 contourd_room_headers(contourd_control control)
 target_link_libraries(contourd_control PUBLIC contourd_vocabulary Eigen3::Eigen)

@@ -1,0 +1,97 @@
+#pragma once
+// The surface ahead of the tool (issue 14: the predictive law's feed-forward). The contact points
+// and surface normals the tool has measured, in the robot base frame, are kept in a ring of the
+// newest `capacity` samples and fitted along the direction of travel:
+//
+//   s = (p - from) . d        distance along the travel direction d from the reference point
+//   h = (p - from) . up       height above it, up perpendicular to d on the tool's side
+//   h(s) = h0 + h1 s + h2 s^2 (least squares over the heights, and over the slopes the normals
+//                               give, h'(s) = -(n . d) / (n . up), weighted by slope_weight_mm)
+//
+// A linear profile (h2 = 0) is fitted while the samples span less than quadratic_span_mm. The
+// prediction `ahead_mm` beyond the reference point gives the height, the slope and the normal
+// there (its component across the travel from the newest normals), and says whether it can be
+// trusted: enough samples, spread along the travel, height residuals and normal disagreement
+// within their limits, not extrapolated further than max_extrapolation of the span. What it
+// assumes: the surface is smooth over the span and the distance ahead (a quadratic fits it); it
+// cannot see an edge or a step before the tool has touched it. Pure computation, fixed size, no
+// allocation.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "contourd/control/conventions.hpp"
+
+namespace contourd::control {
+
+/// One measurement: where the plate touches the surface and the surface's normal there (unit,
+/// out of the surface, towards the tool), both in the base frame.
+struct SurfaceSample {
+  Vec3 point_mm = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+};
+
+struct SurfaceFitLimits {
+  std::size_t min_samples = 6;
+  double min_span_mm = 5.0;               ///< samples spread at least this far along the travel
+  double quadratic_span_mm = 20.0;        ///< below this span the profile is fitted as a line
+  double slope_weight_mm = 10.0;          ///< a slope error of 1 weighs as a height error of this
+  double max_rms_residual_mm = 0.5;       ///< height residual, RMS over the samples
+  double max_rms_normal_error_deg = 3.0;  ///< measured against fitted normal, along the travel
+  double max_extrapolation = 1.0;         ///< predict at most this many spans beyond the newest
+};
+
+enum class SurfaceFitStatus : std::uint8_t {
+  ok,
+  too_few_samples,
+  too_short,             ///< the samples span less than min_span_mm along the travel
+  no_travel,             ///< travel and up are not two orthogonal unit directions
+  poor_heights,          ///< RMS height residual above its limit
+  inconsistent_normals,  ///< the normals disagree with the fitted slopes
+  too_far_ahead,         ///< beyond max_extrapolation spans of the newest sample
+};
+
+const char* to_string(SurfaceFitStatus s);
+
+struct SurfacePrediction {
+  SurfaceFitStatus status = SurfaceFitStatus::too_few_samples;
+  double height_mm = 0.0;  ///< at `ahead_mm`, above the reference point along up
+  double slope = 0.0;      ///< dh/ds there
+  Vec3 point_mm = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+  double rms_residual_mm = 0.0;
+  double rms_normal_error_deg = 0.0;
+  double span_mm = 0.0;
+  std::size_t samples = 0;
+  bool ok() const { return status == SurfaceFitStatus::ok; }
+};
+
+class SurfaceFit {
+ public:
+  static constexpr std::size_t capacity = 64;
+
+  explicit SurfaceFit(const SurfaceFitLimits& limits = {}) : limits_(limits) {}
+
+  /// Adds a sample; the oldest goes once `capacity` are kept.
+  void add(const SurfaceSample& sample);
+  /// Forgets every sample (a reconnect, a fault reset: the robot may have moved).
+  void clear() { count_ = 0; }
+  std::size_t size() const { return count_; }
+
+  /// The surface `ahead_mm` beyond `from_mm` along `travel`, with `up` the side of the surface the
+  /// tool is on (both unit, orthogonal to each other).
+  SurfacePrediction predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
+                            double ahead_mm) const;
+
+ private:
+  const SurfaceSample& at(std::size_t i) const {  // 0: oldest
+    return samples_[(head_ + capacity - count_ + i) % capacity];
+  }
+
+  SurfaceFitLimits limits_;
+  std::array<SurfaceSample, capacity> samples_{};
+  std::size_t head_ = 0;  ///< where the next sample goes
+  std::size_t count_ = 0;
+};
+
+}  // namespace contourd::control

@@ -1,0 +1,133 @@
+#include "contourd/control/surface_fit.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace contourd::control {
+namespace {
+
+/// Normals this close to the travel direction give no slope (a wall, not a surface).
+constexpr double min_normal_up = 0.1;
+constexpr double direction_tolerance = 1e-6;
+
+}  // namespace
+
+const char* to_string(SurfaceFitStatus s) {
+  switch (s) {
+    case SurfaceFitStatus::ok:
+      return "ok";
+    case SurfaceFitStatus::too_few_samples:
+      return "too_few_samples";
+    case SurfaceFitStatus::too_short:
+      return "too_short";
+    case SurfaceFitStatus::no_travel:
+      return "no_travel";
+    case SurfaceFitStatus::poor_heights:
+      return "poor_heights";
+    case SurfaceFitStatus::inconsistent_normals:
+      return "inconsistent_normals";
+    case SurfaceFitStatus::too_far_ahead:
+      return "too_far_ahead";
+  }
+  return "unknown";
+}
+
+void SurfaceFit::add(const SurfaceSample& sample) {
+  samples_[head_] = sample;
+  head_ = (head_ + 1) % capacity;
+  count_ = std::min(count_ + 1, capacity);
+}
+
+SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
+                                      double ahead_mm) const {
+  SurfacePrediction out;
+  out.samples = count_;
+  if (std::abs(travel.norm() - 1.0) > direction_tolerance ||
+      std::abs(up.norm() - 1.0) > direction_tolerance ||
+      std::abs(travel.dot(up)) > direction_tolerance) {
+    out.status = SurfaceFitStatus::no_travel;
+    return out;
+  }
+  if (count_ < limits_.min_samples) {
+    out.status = SurfaceFitStatus::too_few_samples;
+    return out;
+  }
+  double s_min = 0.0, s_max = 0.0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const double s = (at(i).point_mm - from_mm).dot(travel);
+    s_min = i == 0 ? s : std::min(s_min, s);
+    s_max = i == 0 ? s : std::max(s_max, s);
+  }
+  out.span_mm = s_max - s_min;
+  if (out.span_mm < limits_.min_span_mm) {
+    out.status = SurfaceFitStatus::too_short;
+    return out;
+  }
+  const bool quadratic = out.span_mm >= limits_.quadratic_span_mm;
+  // Normal equations of the weighted least squares in (h0, h1, h2), s scaled by the span so that
+  // they stay well conditioned whatever the units.
+  const double scale = out.span_mm;
+  const double w = limits_.slope_weight_mm / scale;  // slope rows in scaled s
+  Mat3 ata = Mat3::Zero();
+  Vec3 atb = Vec3::Zero();
+  Vec3 across_sum = Vec3::Zero();
+  for (std::size_t i = 0; i < count_; ++i) {
+    const SurfaceSample& smp = at(i);
+    const Vec3 rel = smp.point_mm - from_mm;
+    const double u = rel.dot(travel) / scale;
+    const Vec3 height_row(1.0, u, quadratic ? u * u : 0.0);
+    ata += height_row * height_row.transpose();
+    atb += height_row * rel.dot(up);
+    const double n_up = smp.normal.dot(up);
+    if (n_up > min_normal_up) {
+      // w dh/du = w (h1 + 2 h2 u), with dh/du = scale dh/ds = -scale (n . d) / (n . up)
+      const Vec3 slope_row(0.0, w, quadratic ? 2.0 * u * w : 0.0);
+      ata += slope_row * slope_row.transpose();
+      atb += slope_row * (w * -scale * smp.normal.dot(travel) / n_up);
+    }
+    across_sum += smp.normal - smp.normal.dot(travel) * travel - smp.normal.dot(up) * up;
+  }
+  if (!quadratic) ata(2, 2) = 1.0;  // h2 = 0: the row and column are otherwise empty
+  const Vec3 x = ata.ldlt().solve(atb);
+  const auto height = [&](double s) {
+    const double u = s / scale;
+    return x(0) + x(1) * u + x(2) * u * u;
+  };
+  const auto slope = [&](double s) { return (x(1) + 2.0 * x(2) * (s / scale)) / scale; };
+  // Quality on the samples themselves.
+  double residual_sq = 0.0, normal_error_sq = 0.0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const SurfaceSample& smp = at(i);
+    const Vec3 rel = smp.point_mm - from_mm;
+    const double s = rel.dot(travel);
+    const double r = rel.dot(up) - height(s);
+    residual_sq += r * r;
+    // The measured normal and the fitted one, both in the plane of travel and up.
+    const double a_measured = std::atan2(-smp.normal.dot(travel), smp.normal.dot(up));
+    const double a_fitted = std::atan(slope(s));
+    normal_error_sq += (a_measured - a_fitted) * (a_measured - a_fitted);
+  }
+  const auto n = static_cast<double>(count_);
+  out.rms_residual_mm = std::sqrt(residual_sq / n);
+  out.rms_normal_error_deg = rad_to_deg(std::sqrt(normal_error_sq / n));
+  out.height_mm = height(ahead_mm);
+  out.slope = slope(ahead_mm);
+  out.point_mm = from_mm + ahead_mm * travel + out.height_mm * up;
+  // The normal of h(s) along the travel, tilted across it as the samples are on average.
+  const Vec3 along = (up - out.slope * travel).normalized();
+  const Vec3 across = across_sum / n;
+  out.normal = (along * std::sqrt(std::max(0.0, 1.0 - across.squaredNorm())) + across).normalized();
+  if (out.rms_residual_mm > limits_.max_rms_residual_mm) {
+    out.status = SurfaceFitStatus::poor_heights;
+  } else if (out.rms_normal_error_deg > limits_.max_rms_normal_error_deg) {
+    out.status = SurfaceFitStatus::inconsistent_normals;
+  } else if (ahead_mm - s_max > limits_.max_extrapolation * out.span_mm) {
+    out.status = SurfaceFitStatus::too_far_ahead;
+  } else {
+    out.status = SurfaceFitStatus::ok;
+  }
+  return out;
+}
+
+}  // namespace contourd::control

@@ -1,0 +1,163 @@
+// control::SurfaceFit on surfaces whose heights and normals are known in closed form: a tilted
+// plane, a parabola, a plane tilted across the travel, a surface that changes under the ring;
+// and each reason a prediction is refused.
+#include "contourd/control/surface_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace contourd::control {
+namespace {
+
+/// A profile along base x, heights along base z: h(x) and its slope.
+struct Profile {
+  std::function<double(double)> h;
+  std::function<double(double)> dh;
+};
+
+SurfaceSample sample_at(const Profile& p, double x, double y = 0.0) {
+  const Vec3 normal = Vec3(-p.dh(x), 0.0, 1.0).normalized();
+  return SurfaceSample{Vec3(x, y, p.h(x)), normal};
+}
+
+/// Samples every `step_mm` from x0 to x1 (the tool moving along +x).
+SurfaceFit sampled(const Profile& p, double x0, double x1, double step_mm,
+                   const SurfaceFitLimits& limits = {}) {
+  SurfaceFit fit(limits);
+  for (double x = x0; x <= x1 + 1e-9; x += step_mm) fit.add(sample_at(p, x));
+  return fit;
+}
+
+const Vec3 along_x = Vec3::UnitX();
+const Vec3 up_z = Vec3::UnitZ();
+
+TEST(SurfaceFit, ATiltedPlaneIsPredictedExactlyAhead) {
+  const double slope = std::tan(deg_to_rad(5.0));
+  const Profile plane{[=](double x) { return 3.0 + slope * x; }, [=](double) { return slope; }};
+  const SurfaceFit fit = sampled(plane, -60.0, 0.0, 2.0);
+  const Vec3 from(0.0, 0.0, plane.h(0.0));
+  const SurfacePrediction p = fit.predict(from, along_x, up_z, 30.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_NEAR(p.height_mm, slope * 30.0, 1e-9);
+  EXPECT_NEAR(p.slope, slope, 1e-9);
+  EXPECT_NEAR((p.point_mm - Vec3(30.0, 0.0, plane.h(30.0))).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((p.normal - Vec3(-slope, 0.0, 1.0).normalized()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(p.rms_residual_mm, 0.0, 1e-9);
+  EXPECT_NEAR(p.rms_normal_error_deg, 0.0, 1e-9);
+  EXPECT_EQ(p.samples, 31u);
+  EXPECT_NEAR(p.span_mm, 60.0, 1e-9);
+}
+
+TEST(SurfaceFit, AParabolaIsPredictedExactlyOverALongEnoughSpan) {
+  // h = 0.004 x^2: curvature radius 125 mm, the height and the slope both change ahead.
+  const Profile parabola{[](double x) { return 0.004 * x * x; },
+                         [](double x) { return 0.008 * x; }};
+  const SurfaceFit fit = sampled(parabola, -40.0, 10.0, 1.0);
+  const Vec3 from(10.0, 0.0, parabola.h(10.0));
+  const SurfacePrediction p = fit.predict(from, along_x, up_z, 25.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_NEAR(p.point_mm.z(), parabola.h(35.0), 1e-9);
+  EXPECT_NEAR(p.slope, parabola.dh(35.0), 1e-9);
+  EXPECT_NEAR((p.normal - Vec3(-parabola.dh(35.0), 0.0, 1.0).normalized()).norm(), 0.0, 1e-9);
+}
+
+TEST(SurfaceFit, AShortSpanIsFittedAsALine) {
+  // 10 mm of a parabola: below quadratic_span_mm the fit is the line through it, so the
+  // prediction misses the curvature by what a line misses (here exactly computable).
+  const Profile parabola{[](double x) { return 0.004 * x * x; },
+                         [](double x) { return 0.008 * x; }};
+  SurfaceFitLimits limits;
+  limits.quadratic_span_mm = 20.0;
+  limits.max_rms_normal_error_deg = 10.0;
+  const SurfaceFit fit = sampled(parabola, 0.0, 10.0, 1.0, limits);
+  const SurfacePrediction p = fit.predict(Vec3(10.0, 0.0, 0.4), along_x, up_z, 5.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_LT(p.point_mm.z(), parabola.h(15.0));  // a line under-predicts a convex profile
+  EXPECT_GT(p.point_mm.z(), parabola.h(10.0));
+}
+
+TEST(SurfaceFit, ATiltAcrossTheTravelIsInTheNormalButNotInTheHeight) {
+  // A plane rising 0.1 per mm across the travel (base y); the tool travels along x on y = 0.
+  const Vec3 n = Vec3(0.0, -0.1, 1.0).normalized();
+  SurfaceFit fit;
+  for (double x = -30.0; x <= 0.0; x += 1.0) fit.add(SurfaceSample{Vec3(x, 0.0, 2.0), n});
+  const SurfacePrediction p = fit.predict(Vec3(0.0, 0.0, 2.0), along_x, up_z, 10.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_NEAR(p.height_mm, 0.0, 1e-9);
+  EXPECT_NEAR((p.normal - n).norm(), 0.0, 1e-9);
+}
+
+TEST(SurfaceFit, TheRingKeepsTheNewestSamples) {
+  // Forty samples of a plane rising 0.2 per mm, then a whole ring of a flat one: only the flat
+  // one is left.
+  const Profile rising{[](double x) { return 0.2 * x; }, [](double) { return 0.2; }};
+  const Profile flat{[](double) { return 5.0; }, [](double) { return 0.0; }};
+  SurfaceFit fit;
+  for (int i = 0; i < 40; ++i) fit.add(sample_at(rising, -100.0 + i));
+  for (std::size_t i = 0; i < SurfaceFit::capacity; ++i) {
+    fit.add(sample_at(flat, static_cast<double>(i)));
+  }
+  EXPECT_EQ(fit.size(), SurfaceFit::capacity);
+  const SurfacePrediction p = fit.predict(Vec3(63.0, 0.0, 5.0), along_x, up_z, 20.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_NEAR(p.height_mm, 0.0, 1e-9);
+  EXPECT_NEAR(p.slope, 0.0, 1e-9);
+}
+
+TEST(SurfaceFit, RefusesWhatItCannotSee) {
+  const Profile flat{[](double) { return 0.0; }, [](double) { return 0.0; }};
+  const Vec3 from = Vec3::Zero();
+  {
+    SurfaceFit fit;
+    EXPECT_EQ(fit.predict(from, along_x, up_z, 10.0).status, SurfaceFitStatus::too_few_samples);
+    for (int i = 0; i < 5; ++i) fit.add(sample_at(flat, -i * 2.0));
+    EXPECT_EQ(fit.predict(from, along_x, up_z, 5.0).status, SurfaceFitStatus::too_few_samples);
+    fit.add(sample_at(flat, -10.0));
+    EXPECT_TRUE(fit.predict(from, along_x, up_z, 5.0).ok());
+    fit.clear();
+    EXPECT_EQ(fit.predict(from, along_x, up_z, 5.0).status, SurfaceFitStatus::too_few_samples);
+  }
+  {
+    // Standing still: every sample at one place.
+    SurfaceFit fit;
+    for (int i = 0; i < 10; ++i) fit.add(sample_at(flat, 0.0));
+    EXPECT_EQ(fit.predict(from, along_x, up_z, 5.0).status, SurfaceFitStatus::too_short);
+  }
+  {
+    const SurfaceFit fit = sampled(flat, -20.0, 0.0, 1.0);
+    EXPECT_EQ(fit.predict(from, along_x, along_x, 5.0).status, SurfaceFitStatus::no_travel);
+    EXPECT_EQ(fit.predict(from, 2.0 * along_x, up_z, 5.0).status, SurfaceFitStatus::no_travel);
+    // 20 mm of samples: up to 20 mm beyond the newest.
+    EXPECT_TRUE(fit.predict(from, along_x, up_z, 20.0).ok());
+    EXPECT_EQ(fit.predict(from, along_x, up_z, 21.0).status, SurfaceFitStatus::too_far_ahead);
+  }
+  {
+    // Heights scattered by +-1 mm: RMS residual 1 mm, above the 0.5 mm limit.
+    SurfaceFit fit;
+    for (int i = 0; i < 30; ++i) {
+      fit.add(SurfaceSample{Vec3(-i, 0.0, i % 2 == 0 ? 1.0 : -1.0), up_z});
+    }
+    const SurfacePrediction p = fit.predict(from, along_x, up_z, 5.0);
+    EXPECT_EQ(p.status, SurfaceFitStatus::poor_heights);
+    EXPECT_NEAR(p.rms_residual_mm, 1.0, 0.05);
+  }
+  {
+    // A flat surface whose normals lean 10 deg forward and back by turns: the heights fit, the
+    // normals are 10 deg (RMS) off the fitted ones.
+    const double a = deg_to_rad(10.0);
+    SurfaceFit fit;
+    for (int i = 0; i < 30; ++i) {
+      const double sign = i % 2 == 0 ? 1.0 : -1.0;
+      fit.add(SurfaceSample{Vec3(-i, 0.0, 0.0), Vec3(sign * std::sin(a), 0.0, std::cos(a))});
+    }
+    const SurfacePrediction p = fit.predict(from, along_x, up_z, 5.0);
+    EXPECT_EQ(p.status, SurfaceFitStatus::inconsistent_normals);
+    EXPECT_NEAR(p.rms_normal_error_deg, 10.0, 0.5);
+    EXPECT_LT(p.rms_residual_mm, 0.5);
+  }
+}
+
+}  // namespace
+}  // namespace contourd::control
