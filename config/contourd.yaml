@@ -66,6 +66,38 @@ control:
     output_limit_deg: 2.0        # REQUIRED. deg per cycle; more than 0.
     anti_windup: conditional_integration  # default: conditional_integration
     tracking_time_s: 1.0         # s. default: 1
+  # The predictive mode (README, "Beyond the paper: the predictive mode"): the corrections come
+  # from the surface fitted ahead of the tool, where this cycle's command will execute; the PIDs
+  # above stay the fallback whenever that prediction cannot be trusted (its reason is the CSV's
+  # `prediction` column). Needs robot.interface: socket.
+  prediction:
+    enabled: false               # default: false (the paper's law)
+    lag_s: 0.75                  # From the robot taking a command (its status frame) to the
+                                 # readings showing it, s; 0 to 5. default: 0.75
+    gain: 0.5                    # Of the error the commands in flight leave, corrected each
+                                 # cycle (the step's own change is corrected whole); more than 0,
+                                 # up to 1. default: 0.5
+    window_mm: 80.0              # The surface is fitted over at most this much of the path
+                                 # behind the tool, mm; 5 to 1000. default: 80
+    window_min_mm: 20.0          # ... and at least this much (it fits about as much as it
+                                 # predicts ahead), mm; 5 to window_mm. default: 20
+    max_samples: 16              # ... over at most this many of the newest contacts; 1 to 64.
+                                 # default: 16
+    cubic_span_mm: 0.0           # A cubic profile once the contacts span this much, mm; 0 =
+                                 # quadratic always. default: 0
+    horizon_start_mm: 50.0       # The blind horizon (how far beyond the newest contact a
+                                 # command may execute) after a reset, mm. default: 50
+    horizon_min_mm: 10.0         # Its least, mm; more than 0. default: 10
+    horizon_max_mm: 150.0        # Its most, mm; more than horizon_min_mm. default: 150
+    horizon_growth_mm_s: 10.0    # Its growth while the measured errors stay free, mm/s; 0 or
+                                 # more. default: 10
+    max_turn_deg: 10.0           # The fitted normal may turn at most this much over it, deg;
+                                 # more than 0, up to 45. default: 10
+    measured_free_scale: 1.5     # Measured errors up to this many times motion.*_max do not
+                                 # slow the tool; 0 to 10, less than measured_stop_scale.
+                                 # default: 1.5
+    measured_stop_scale: 2.3     # At this many times motion.*_max it stands still; 0 to 10.
+                                 # default: 2.3
 
 motion:
   mode: shared               # REQUIRED. shared | traded | programmed | manual (paper 3.1).

@@ -1,5 +1,7 @@
 #include "sections.hpp"
 
+#include "contourd/control/surface_fit.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -146,12 +148,58 @@ struct Setpoints {
   Reference dz, theta_x, theta_y;
 };
 
-Setpoints read_control(MapReader& top, control::AxisGains& g) {
+/// control.prediction (issue 14); returns the `enabled` field, for the checks across sections.
+Field read_prediction(MapReader& control, control::PredictionParams& p) {
+  MapReader m = control.child("prediction", Need::optional);
+  const Field enabled = m.flag("enabled", p.enabled, Need::optional);
+  m.number("lag_s", p.lag_s, Need::optional, between(0.0, 5.0, "s"));
+  m.number("gain", p.gain, Need::optional, above_up_to(0.0, 1.0));
+  const Field window_min =
+      m.number("window_min_mm", p.window_min_mm, Need::optional, between(5.0, 1000.0, "mm"));
+  const Field window =
+      m.number("window_mm", p.window_mm, Need::optional, between(5.0, 1000.0, "mm"));
+  if (window_min.valid && window.valid && p.window_min_mm > p.window_mm) {
+    m.diagnostics().add(window_min.mark, window_min.path,
+                        value_text(window_min, p.window_min_mm) + " must not exceed " +
+                            reference_text(Reference{p.window_mm, window}));
+  }
+  m.integer("max_samples", p.max_samples, Need::optional, 1, control::SurfaceFit::capacity);
+  m.number("cubic_span_mm", p.cubic_span_mm, Need::optional, between(0.0, 1000.0, "mm"));
+  const Field h_min =
+      m.number("horizon_min_mm", p.horizon_min_mm, Need::optional, above_up_to(0.0, 1000.0, "mm"));
+  const Field h_start = m.number("horizon_start_mm", p.horizon_start_mm, Need::optional,
+                                 above_up_to(0.0, 1000.0, "mm"));
+  const Field h_max =
+      m.number("horizon_max_mm", p.horizon_max_mm, Need::optional, above_up_to(0.0, 1000.0, "mm"));
+  require_less(m.diagnostics(), h_min, p.horizon_min_mm, Reference{p.horizon_max_mm, h_max});
+  if (h_start.valid && h_min.valid && h_max.valid &&
+      (p.horizon_start_mm < p.horizon_min_mm || p.horizon_start_mm > p.horizon_max_mm)) {
+    m.diagnostics().add(h_start.mark, h_start.path,
+                        value_text(h_start, p.horizon_start_mm) + " must lie within " +
+                            format_number(p.horizon_min_mm) + " to " +
+                            format_number(p.horizon_max_mm) + " mm (horizon_min_mm to " +
+                            "horizon_max_mm)");
+  }
+  m.number("horizon_growth_mm_s", p.horizon_growth_mm_s, Need::optional, at_least(0.0, "mm/s"));
+  m.number("max_turn_deg", p.max_turn_deg, Need::optional, above_up_to(0.0, 45.0, "deg"));
+  const Field free =
+      m.number("measured_free_scale", p.measured_free_scale, Need::optional, between(0.0, 10.0));
+  const Field stop =
+      m.number("measured_stop_scale", p.measured_stop_scale, Need::optional, between(0.0, 10.0));
+  require_less(m.diagnostics(), free, p.measured_free_scale,
+               Reference{p.measured_stop_scale, stop});
+  m.finish();
+  return enabled;
+}
+
+Setpoints read_control(MapReader& top, control::AxisGains& g, control::PredictionParams& p,
+                       Field& prediction_enabled) {
   MapReader m = top.child("control", Need::required);
   Setpoints s;
   s.dz = read_pid(m, "dz", "mm", g.dz);
   s.theta_x = read_pid(m, "theta_x", "deg", g.theta_x);
   s.theta_y = read_pid(m, "theta_y", "deg", g.theta_y);
+  prediction_enabled = read_prediction(m, p);
   m.finish();
   return s;
 }
@@ -453,7 +501,8 @@ Reference read_test_signal(MapReader& top, TestSignalConfig& t) {
 
 void read_config(MapReader& top, Config& out) {
   const Reference period = read_cycle(top, out.cycle);
-  const Setpoints setpoints = read_control(top, out.control);
+  Field prediction_enabled;
+  const Setpoints setpoints = read_control(top, out.control, out.prediction, prediction_enabled);
   read_motion(top, out.motion);
   read_joystick(top, out.joystick);
   const SensorRanges ranges = read_sensors(top, out.sensors);
@@ -466,6 +515,13 @@ void read_config(MapReader& top, Config& out) {
   top.finish();
 
   Diagnostics& diag = top.diagnostics();
+  // The predictor reads the socket module's commanded targets; EGM's feedback is another model.
+  if (prediction_enabled.valid && out.prediction.enabled &&
+      out.robot.interface == RobotInterface::egm) {
+    diag.add(prediction_enabled.mark, prediction_enabled.path,
+             "true needs robot.interface: socket (the predictor follows the RAPID module's "
+             "commanded targets; with egm set it to false)");
+  }
   check_setpoint(diag, setpoints.dz, ranges.dz, "mm");
   check_setpoint(diag, setpoints.theta_x, ranges.theta, "deg");
   check_setpoint(diag, setpoints.theta_y, ranges.theta, "deg");

@@ -9,9 +9,12 @@
 
 namespace contourd::control {
 
-ControlLaw::ControlLaw(const AxisGains& gains, const MotionParams& motion, double period_s)
+ControlLaw::ControlLaw(const AxisGains& gains, const MotionParams& motion, double period_s,
+                       const PredictionParams& prediction)
     : motion_(motion),
+      prediction_(prediction),
       period_s_(period_s),
+      horizon_(prediction),
       pid_dz_(gains.dz),
       pid_theta_x_(gains.theta_x),
       pid_theta_y_(gains.theta_y) {}
@@ -35,6 +38,7 @@ void ControlLaw::set_setpoints(double dz_mm, double theta_x_deg, double theta_y_
 }
 
 void ControlLaw::reset() {
+  horizon_.reset();
   pid_dz_.reset();
   pid_theta_x_.reset();
   pid_theta_y_.reset();
@@ -103,16 +107,21 @@ ControlOutput ControlLaw::step(const ControlInput& in) {
                                           pid_theta_y_.terms().error, motion_.dz_max_mm,
                                           motion_.theta_x_max_deg, motion_.theta_y_max_deg)
                         : 0.0;
+    cmd.predicted = readings_finite && prediction_.enabled && in.prediction.ok();
     cmd.pid_dz = pid_dz_.terms();
     cmd.pid_theta_x = pid_theta_x_.terms();
     cmd.pid_theta_y = pid_theta_y_.terms();
   }
-  update_authority(s);
 
   // Manual mode has no plate information to follow: it moves in the tool's own x-y plane.
-  const Mat3 plate =
-      compensate ? plate_orientation(in.theta_x_deg, in.theta_y_deg) : Mat3::Identity();
+  // Predictive: the plate as it will stand when this command executes.
+  const Mat3 plate = !compensate ? Mat3::Identity()
+                     : cmd.predicted
+                         ? plate_orientation(in.prediction.theta_x_deg, in.prediction.theta_y_deg)
+                         : plate_orientation(in.theta_x_deg, in.theta_y_deg);
   Vec3 v = tangential_velocity(in, plate);
+  if (cmd.predicted) s = predictive_step(in, v.norm(), ddz, dtheta_x, dtheta_y);
+  update_authority(s);
   if (authority_ == Authority::computer || !v.allFinite()) v = Vec3::Zero();
 
   const MotionStep step = integrate_vectors(tool_axis(), ddz, v, s, period_s_, dtheta_x, dtheta_y);
@@ -128,6 +137,63 @@ ControlOutput ControlLaw::step(const ControlInput& in) {
   cmd.authority = authority_;
   cmd.authority_changed = authority_changed_;
   return cmd;
+}
+
+double ControlLaw::predictive_step(const ControlInput& in, double speed_mm_s, double& ddz,
+                                   double& dtheta_x, double& dtheta_y) {
+  const ToolPrediction& p = in.prediction;
+  const PredictionParams& pp = prediction_;
+  // The step's own change is corrected whole (it comes from the fit's shape, smooth); the error
+  // the commands in flight leave (it moves with every new sample) by the gain: a filter on the
+  // fit's noise that does not lag behind the surface's curvature.
+  const auto wanted = [&pp](double error_after_step, double error_at_end) {
+    return error_after_step - (1.0 - pp.gain) * error_at_end;
+  };
+  const auto limited = [](double correction, const Pid& pid) {
+    const double limit = pid.params().output_limit;
+    return std::clamp(correction, -limit, limit);
+  };
+  const double sp_dz = pid_dz_.params().setpoint;
+  const double sp_x = pid_theta_x_.params().setpoint;
+  const double sp_y = pid_theta_y_.params().setpoint;
+  const double e_dz = p.dz_mm - sp_dz;
+  const double e_x = p.theta_x_deg - sp_x;
+  const double e_y = p.theta_y_deg - sp_y;
+  const double want_dz = wanted(e_dz, p.dz_end_mm - sp_dz);
+  const double want_x = wanted(e_x, p.theta_x_end_deg - sp_x);
+  const double want_y = wanted(e_y, p.theta_y_end_deg - sp_y);
+  ddz = limited(want_dz, pid_dz_);
+  dtheta_x = limited(want_x, pid_theta_x_);
+  dtheta_y = limited(want_y, pid_theta_y_);
+
+  // 1. What the output limits keep this command from correcting.
+  const double s_predicted =
+      motion_priority(want_dz - ddz, want_x - dtheta_x, want_y - dtheta_y, motion_.dz_max_mm,
+                      motion_.theta_x_max_deg, motion_.theta_y_max_deg);
+  // 2. The measured errors are what the predictions of one lag ago left: up to free_scale x the
+  //    paper's limits they are the tool working inside its compliance; beyond, the tool slows,
+  //    to standing still at stop_scale x them.
+  const auto measured = [&pp](double error, double max) {
+    if (!std::isfinite(error) || !(max > 0.0)) return 0.0;
+    const double free = pp.measured_free_scale * max, stop = pp.measured_stop_scale * max;
+    return std::clamp((stop - std::abs(error)) / (stop - free), 0.0, 1.0);
+  };
+  const double m_dz = pid_dz_.terms().error, m_x = pid_theta_x_.terms().error,
+               m_y = pid_theta_y_.terms().error;
+  const double s_measured = measured(m_dz, motion_.dz_max_mm) *
+                            measured(m_x, motion_.theta_x_max_deg) *
+                            measured(m_y, motion_.theta_y_max_deg);
+  // 3. The blind horizon, learned from those same errors (blind_horizon.hpp): the speed at which
+  //    the command executes no further beyond the newest contact than it allows.
+  const double free = pp.measured_free_scale;
+  const double ratio = std::max({std::abs(m_dz) / (free * motion_.dz_max_mm),
+                                 std::abs(m_x) / (free * motion_.theta_x_max_deg),
+                                 std::abs(m_y) / (free * motion_.theta_y_max_deg)});
+  const double turn_per_mm = rad_to_deg(p.curvature_per_mm);
+  const double allowed_mm = horizon_.update(ratio, p.ahead_mm, turn_per_mm, period_s_);
+  const double blind_mm = speed_mm_s * (pp.lag_s + period_s_);
+  const double s_horizon = blind_mm > allowed_mm ? allowed_mm / blind_mm : 1.0;
+  return s_predicted * s_horizon * s_measured;
 }
 
 const char* to_string(Authority a) { return a == Authority::computer ? "computer" : "operator"; }

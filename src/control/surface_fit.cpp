@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace contourd::control {
 namespace {
@@ -40,7 +41,7 @@ void SurfaceFit::add(const SurfaceSample& sample) {
 }
 
 SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
-                                      double ahead_mm) const {
+                                      double ahead_mm, double window_mm) const {
   SurfacePrediction out;
   out.samples = count_;
   if (std::abs(travel.norm() - 1.0) > direction_tolerance ||
@@ -53,52 +54,80 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
     out.status = SurfaceFitStatus::too_few_samples;
     return out;
   }
+  // The window: the newest max_samples, no further than window_mm behind the newest along the
+  // travel (at one place, the newest readings tell most about the surface there).
+  const std::size_t first =
+      limits_.max_samples > 0 && count_ > limits_.max_samples ? count_ - limits_.max_samples : 0;
+  const double s_newest = count_ > 0 ? (at(count_ - 1).point_mm - from_mm).dot(travel) : 0.0;
+  const double s_from =
+      window_mm > 0.0 ? s_newest - window_mm : -std::numeric_limits<double>::infinity();
+  const auto in_window = [&](const SurfaceSample& smp) {
+    return (smp.point_mm - from_mm).dot(travel) >= s_from;
+  };
+  std::size_t used = 0;
   double s_min = 0.0, s_max = 0.0;
-  for (std::size_t i = 0; i < count_; ++i) {
+  for (std::size_t i = first; i < count_; ++i) {
+    if (!in_window(at(i))) continue;
     const double s = (at(i).point_mm - from_mm).dot(travel);
-    s_min = i == 0 ? s : std::min(s_min, s);
-    s_max = i == 0 ? s : std::max(s_max, s);
+    s_min = used == 0 ? s : std::min(s_min, s);
+    s_max = used == 0 ? s : std::max(s_max, s);
+    ++used;
+  }
+  out.samples = used;
+  if (used < limits_.min_samples) {
+    out.status = SurfaceFitStatus::too_few_samples;
+    return out;
   }
   out.span_mm = s_max - s_min;
   if (out.span_mm < limits_.min_span_mm) {
     out.status = SurfaceFitStatus::too_short;
     return out;
   }
-  const bool quadratic = out.span_mm >= limits_.quadratic_span_mm;
-  // Normal equations of the weighted least squares in (h0, h1, h2), s scaled by the span so that
-  // they stay well conditioned whatever the units.
-  const double scale = out.span_mm;
+  // The profile's order: a line over a short span, a quadratic, a cubic over a long one.
+  int order = out.span_mm >= limits_.quadratic_span_mm ? 2 : 1;
+  if (order == 2 && limits_.cubic_span_mm > 0.0 && out.span_mm >= limits_.cubic_span_mm) order = 3;
+  // Normal equations of the weighted least squares in (h0, h1, h2, h3), s scaled by the span so
+  // that they stay well conditioned whatever the units.
+  using Vec4 = Eigen::Vector4d;
+  const double scale = std::max(out.span_mm, 1.0);   // samples at one place: the normals' slope
   const double w = limits_.slope_weight_mm / scale;  // slope rows in scaled s
-  Mat3 ata = Mat3::Zero();
-  Vec3 atb = Vec3::Zero();
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Vec4 atb = Vec4::Zero();
   Vec3 across_sum = Vec3::Zero();
-  for (std::size_t i = 0; i < count_; ++i) {
+  for (std::size_t i = first; i < count_; ++i) {
     const SurfaceSample& smp = at(i);
+    if (!in_window(smp)) continue;
     const Vec3 rel = smp.point_mm - from_mm;
     const double u = rel.dot(travel) / scale;
-    const Vec3 height_row(1.0, u, quadratic ? u * u : 0.0);
+    Vec4 height_row(1.0, u, u * u, u * u * u);
+    height_row.tail(3 - order).setZero();
     ata += height_row * height_row.transpose();
     atb += height_row * rel.dot(up);
     const double n_up = smp.normal.dot(up);
     if (n_up > min_normal_up) {
-      // w dh/du = w (h1 + 2 h2 u), with dh/du = scale dh/ds = -scale (n . d) / (n . up)
-      const Vec3 slope_row(0.0, w, quadratic ? 2.0 * u * w : 0.0);
+      // w dh/du = w (h1 + 2 h2 u + 3 h3 u^2), with dh/du = scale dh/ds = -scale (n.d) / (n.up)
+      Vec4 slope_row(0.0, w, 2.0 * u * w, 3.0 * u * u * w);
+      slope_row.tail(3 - order).setZero();
       ata += slope_row * slope_row.transpose();
       atb += slope_row * (w * -scale * smp.normal.dot(travel) / n_up);
     }
     across_sum += smp.normal - smp.normal.dot(travel) * travel - smp.normal.dot(up) * up;
   }
-  if (!quadratic) ata(2, 2) = 1.0;  // h2 = 0: the row and column are otherwise empty
-  const Vec3 x = ata.ldlt().solve(atb);
+  for (int k = order + 1; k <= 3; ++k) ata(k, k) = 1.0;  // unused terms: 0, not singular
+  const Vec4 x = ata.ldlt().solve(atb);
   const auto height = [&](double s) {
     const double u = s / scale;
-    return x(0) + x(1) * u + x(2) * u * u;
+    return x(0) + u * (x(1) + u * (x(2) + u * x(3)));
   };
-  const auto slope = [&](double s) { return (x(1) + 2.0 * x(2) * (s / scale)) / scale; };
+  const auto slope = [&](double s) {
+    const double u = s / scale;
+    return (x(1) + u * (2.0 * x(2) + u * 3.0 * x(3))) / scale;
+  };
   // Quality on the samples themselves.
   double residual_sq = 0.0, normal_error_sq = 0.0;
-  for (std::size_t i = 0; i < count_; ++i) {
+  for (std::size_t i = first; i < count_; ++i) {
     const SurfaceSample& smp = at(i);
+    if (!in_window(smp)) continue;
     const Vec3 rel = smp.point_mm - from_mm;
     const double s = rel.dot(travel);
     const double r = rel.dot(up) - height(s);
@@ -108,11 +137,19 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
     const double a_fitted = std::atan(slope(s));
     normal_error_sq += (a_measured - a_fitted) * (a_measured - a_fitted);
   }
-  const auto n = static_cast<double>(count_);
+  const auto n = static_cast<double>(used);
   out.rms_residual_mm = std::sqrt(residual_sq / n);
   out.rms_normal_error_deg = rad_to_deg(std::sqrt(normal_error_sq / n));
   out.height_mm = height(ahead_mm);
   out.slope = slope(ahead_mm);
+  // Curvature of the profile, the larger of its values at the newest sample and ahead.
+  const auto curvature = [&](double s) {
+    const double u = s / scale;
+    const double h2 = (2.0 * x(2) + 6.0 * x(3) * u) / (scale * scale);
+    const double h1 = slope(s);
+    return std::abs(h2) / std::pow(1.0 + h1 * h1, 1.5);
+  };
+  out.curvature_per_mm = std::max(curvature(s_max), curvature(ahead_mm));
   out.point_mm = from_mm + ahead_mm * travel + out.height_mm * up;
   // The normal of h(s) along the travel, tilted across it as the samples are on average.
   const Vec3 along = (up - out.slope * travel).normalized();

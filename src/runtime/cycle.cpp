@@ -22,7 +22,8 @@ Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& 
       dev_(devices),
       telemetry_(telemetry),
       inputs_(inputs),
-      control_law_(cfg.control, cfg.motion, cfg.cycle.period_s),
+      control_law_(cfg.control, cfg.motion, cfg.cycle.period_s, cfg.prediction),
+      predictor_(cfg.prediction),
       gains_(cfg.control),
       machine_(dry_run),
       faults_(cfg, devices.link),
@@ -84,7 +85,22 @@ void Cycle::observe_robot(Trace& t) {
   log_link_changes();
   t.link_connected = dev_.link.state() == io::LinkState::connected;
   t.run_time = run_clock_.at_sync(t.t_sync, dev_.link);
+  observe_status(t);
   dev_.joystick.begin_cycle(t.run_time);  // a scripted stick plays this time meanwhile
+}
+
+// The predictor's view of the robot: each new status frame's target anchors the commanded path.
+void Cycle::observe_status(const Trace& t) {
+  const io::LinkStats& ls = dev_.link.stats();
+  if (ls.status_frames == status_frames_seen_) return;
+  status_frames_seen_ = ls.status_frames;
+  const io::StatusEvent& st = dev_.link.latest_status();
+  // A watchdog stop re-anchors the module's path where the robot stands (CRobT): start over.
+  if ((st.frame.flags & protocol::status_watchdog) != 0) predictor_.reset();
+  predictor_.robot_target(
+      st.frame.seq, control::Vec3(st.frame.x_mm, st.frame.y_mm, st.frame.z_mm),
+      control::from_euler_zyx_deg(st.frame.ez_deg, st.frame.ey_deg, st.frame.ex_deg),
+      run_seconds(t, st.t_ns));
 }
 
 void Cycle::log_link_changes() {
@@ -98,7 +114,8 @@ void Cycle::log_link_changes() {
   if (now == link_state_seen_) return;
   if (now == io::LinkState::connected) {
     faults_.robot_connected(util::monotonic_now_ns());
-    limiter_.robot_connected();  // the robot starts each connection from where it stands
+    limiter_.robot_connected();
+    predictor_.reset();  // the robot starts each connection from where it stands
     telemetry_.log(LogLevel::info, "robot connected (connection %llu)", number(ls.connects));
   } else if (link_state_seen_ == io::LinkState::connected) {
     telemetry_.log(LogLevel::warn, "robot disconnected: %s", dev_.link.last_error());
@@ -139,6 +156,10 @@ void Cycle::read_inputs(Trace& t) {
   t.joystick = dev_.joystick.read(t.t_sync + period_ns_);
   t.sensors = dev_.sensors.read();
   t.t_read = util::monotonic_now_ns();
+  if (t.sensors.fault == io::SensorFault::none) {
+    const io::ToolReading& r = t.sensors.reading;
+    predictor_.observe(r.dz_mm, r.theta_x_deg, r.theta_y_deg, run_seconds(t, t.t_read));
+  }
   const double deadzone = control_law_.motion().joystick_deadzone;
   t.neutral = control::apply_deadzone(t.joystick.jx, deadzone) == 0.0 &&
               control::apply_deadzone(t.joystick.jy, deadzone) == 0.0;
@@ -182,6 +203,7 @@ void Cycle::decide(Trace& t) {
   t.decision = machine_.step(obs);
   if (t.decision.reset_controllers) {
     control_law_.reset();
+    predictor_.reset();
     test_signal_.restart(t.run_time);
   }
   if (t.decision.entered_fault) {
@@ -200,9 +222,13 @@ void Cycle::compute(Trace& t) {
   t.output.mode = mode();
   if (t.decision.state == State::running && reading_ok) {
     const io::ToolReading& r = t.sensors.reading;
-    t.output = control_law_.step(control::ControlInput{
-        t.joystick.jx, t.joystick.jy, t.joystick.enable, r.dz_mm, r.theta_x_deg, r.theta_y_deg});
+    // This cycle's tangential step is about the last one's (it scales with s, computed below).
+    t.prediction = predictor_.predict(last_step_tool_mm_);
+    t.output = control_law_.step(control::ControlInput{t.joystick.jx, t.joystick.jy,
+                                                       t.joystick.enable, r.dz_mm, r.theta_x_deg,
+                                                       r.theta_y_deg, t.prediction});
   }
+  last_step_tool_mm_ = t.output.v_mm_s * (t.output.s * cfg_.cycle.period_s);
   t.t_compute = util::monotonic_now_ns();
 }
 
@@ -228,7 +254,19 @@ void Cycle::send(Trace& t) {
   const util::Nanos t_send = util::monotonic_now_ns();
   if (t.link_connected) t.sent = dev_.link.send(t.frame);
   t.t_sent = util::monotonic_now_ns();
-  if (t.sent == io::SendStatus::sent) ++stats_.commands_sent;
+  if (t.sent == io::SendStatus::sent) {
+    ++stats_.commands_sent;
+    const protocol::CommandFrame& f = t.frame;
+    if ((f.flags & protocol::flag_stop) != 0) {
+      predictor_.reset();  // the module stops and starts again from where the robot stands
+    } else {
+      predictor_.command_sent(
+          dev_.link.stats().last_sent_seq,
+          control::ChainStep{f.ddx_mm, f.ddy_mm, f.ddz_mm, f.dz_mm, f.dtheta_x_deg, f.dtheta_y_deg,
+                             (f.flags & protocol::flag_motion) != 0},
+          run_seconds(t, t_send));
+    }
+  }
   t.overrun = t.t_sent - t.t_sync > period_ns_;
   if (t.overrun) ++stats_.overruns;
   faults_.command_sent(t_send, t.overrun);
@@ -276,6 +314,11 @@ void Cycle::record(const Trace& t) {
   rec.overrun = t.overrun;
   rec.workspace_limit = t.workspace_held;
   rec.fault = t.decision.fault;
+  rec.prediction = control::to_string(t.prediction);
+  rec.pred_dz_mm = t.prediction.dz_mm;
+  rec.pred_theta_x_deg = t.prediction.theta_x_deg;
+  rec.pred_theta_y_deg = t.prediction.theta_y_deg;
+  rec.ahead_mm = t.prediction.ahead_mm;
   telemetry_.push(rec);
 }
 

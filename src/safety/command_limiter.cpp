@@ -10,7 +10,9 @@ namespace contourd::safety {
 CommandLimiter::CommandLimiter(const CommandLimits& limits, double move_time_s)
     : limits_(limits),
       move_time_s_(static_cast<float>(move_time_s)),
-      max_translation_mm_(std::min(limits.max_step_mm, hard_speed_cap_mm_s * move_time_s)),
+      max_translation_mm_(
+          std::min(limits.max_step_mm, hard_speed_cap_mm_s * static_cast<double>(move_time_s_)) *
+          (1.0 - float_margin)),
       box_(std::make_unique<WorkspaceBox>(limits)) {}
 
 CommandLimiter::~CommandLimiter() = default;

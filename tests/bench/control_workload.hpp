@@ -31,7 +31,8 @@ inline control::ControlInput workload_inputs(double t) {
                                true,
                                2.0 * std::sin(3 * t),
                                5.0 * std::cos(2 * t),
-                               -3.0 * std::sin(t)};
+                               -3.0 * std::sin(t),
+                               {}};
 }
 
 }  // namespace contourd::bench

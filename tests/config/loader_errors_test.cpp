@@ -124,7 +124,7 @@ TEST(ConfigLoaderErrors, UnknownKeyListsTheAllowedKeys) {
 }
 
 TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
-  // One stray key `zz` in each of the 23 maps of a file that is otherwise complete and valid:
+  // One stray key `zz` in each of the 24 maps of a file that is otherwise complete and valid:
   // after every line that opens a map ("name:" alone), a `zz: 1` one level deeper.
   std::ifstream in(data_dir + "/all_keys.yaml");
   ASSERT_TRUE(in.good());
@@ -149,6 +149,7 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
       "control.dz.zz",
       "control.theta_x.zz",
       "control.theta_y.zz",
+      "control.prediction.zz",
       "motion.zz",
       "motion.traded.zz",
       "motion.programmed.zz",
@@ -168,8 +169,8 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
       "test_signal.zz",
   };
   EXPECT_EQ(paths, expected);
-  EXPECT_EQ(bad.errors[7].str(),
-            "t.yaml:53:5: motion.traded.zz: unknown key; allowed keys: take_over_below, "
+  EXPECT_EQ(bad.errors[8].str(),
+            "t.yaml:69:5: motion.traded.zz: unknown key; allowed keys: take_over_below, "
             "hand_back_above");
 }
 
@@ -316,6 +317,29 @@ TEST(ConfigLoaderErrors, CrossFieldControl) {
   EXPECT_EQ(errors_of(minimal_with("theta_x: {P: 0.25,", "theta_x: {setpoint_deg: 30, P: 0.25,")),
             "t.yaml:5:27: control.theta_x.setpoint_deg: 30 is beyond sensors.theta_range_deg (25, "
             "the default); allowed more than -25 and less than 25 deg");
+}
+
+TEST(ConfigLoaderErrors, CrossFieldPrediction) {
+  const std::string socket =
+      minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
+                   "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"
+                   "  prediction: {enabled: true, window_min_mm: 90, window_mm: 80}\n");
+  EXPECT_EQ(errors_of(socket),
+            "t.yaml:7:46: control.prediction.window_min_mm: 90 must not exceed "
+            "control.prediction.window_mm (80)");
+  const std::string scales = minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
+                                          "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"
+                                          "  prediction: {measured_free_scale: 2.5}\n");
+  EXPECT_EQ(errors_of(scales),
+            "t.yaml:7:37: control.prediction.measured_free_scale: 2.5 must be less than "
+            "control.prediction.measured_stop_scale (2.3, the default)");
+  std::string egm = minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
+                                 "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"
+                                 "  prediction: {enabled: true}\n");
+  egm.replace(egm.find("host: 127.0.0.1"), 15, "host: 127.0.0.1\n  interface: egm");
+  EXPECT_EQ(errors_of(egm),
+            "t.yaml:7:25: control.prediction.enabled: true needs robot.interface: socket (the "
+            "predictor follows the RAPID module's commanded targets; with egm set it to false)");
 }
 
 TEST(ConfigLoaderErrors, FileTextInMessagesIsEscapedAndCutWhole) {

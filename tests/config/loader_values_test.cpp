@@ -24,6 +24,12 @@ Config load_ok(const std::string& path) {
   return r.config.value_or(Config{});
 }
 
+Config load_ok_text(const std::string& text) {
+  const LoadResult r = load_string(text, "t.yaml");
+  EXPECT_TRUE(r.errors.empty()) << r.message();
+  return r.config.value_or(Config{});
+}
+
 void expect_point(const io::IioCalibrationPoint& p, double mV, double value) {
   EXPECT_DOUBLE_EQ(p.mV, mV);
   EXPECT_DOUBLE_EQ(p.value, value);
@@ -106,7 +112,17 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  EXPECT_EQ(all.size(), 121u);  // 11 sections, 1 subsection (robot.egm) and 109 keys
+  // 11 sections, 2 subsections (control.prediction, robot.egm) and 123 keys
+  EXPECT_EQ(all.size(), 136u);
+}
+
+TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
+  EXPECT_FALSE(load_ok_text(std::string(test::minimal_yaml)).prediction.enabled);
+  const Config on = load_ok_text(test::minimal_with(
+      "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
+      "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n  prediction: {enabled: true}\n"));
+  EXPECT_TRUE(on.prediction.enabled);
+  EXPECT_EQ(on.prediction, (control::PredictionParams{.enabled = true}));
 }
 
 TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
@@ -146,6 +162,21 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_DOUBLE_EQ(ty.output_limit, 2.5);
   EXPECT_EQ(ty.anti_windup, AntiWindup::back_calculation);
   EXPECT_DOUBLE_EQ(ty.tracking_time_s, 3.0);
+  const control::PredictionParams& pr = c.prediction;
+  EXPECT_FALSE(pr.enabled);  // with robot.interface egm it must be (the next test sets it)
+  EXPECT_DOUBLE_EQ(pr.lag_s, 0.6);
+  EXPECT_DOUBLE_EQ(pr.gain, 0.4);
+  EXPECT_DOUBLE_EQ(pr.window_mm, 90.0);
+  EXPECT_DOUBLE_EQ(pr.window_min_mm, 25.0);
+  EXPECT_EQ(pr.max_samples, 12u);
+  EXPECT_DOUBLE_EQ(pr.cubic_span_mm, 45.0);
+  EXPECT_DOUBLE_EQ(pr.horizon_start_mm, 40.0);
+  EXPECT_DOUBLE_EQ(pr.horizon_min_mm, 8.0);
+  EXPECT_DOUBLE_EQ(pr.horizon_max_mm, 120.0);
+  EXPECT_DOUBLE_EQ(pr.horizon_growth_mm_s, 15.0);
+  EXPECT_DOUBLE_EQ(pr.max_turn_deg, 9.0);
+  EXPECT_DOUBLE_EQ(pr.measured_free_scale, 1.4);
+  EXPECT_DOUBLE_EQ(pr.measured_stop_scale, 2.2);
 
   const control::MotionParams& m = c.motion;
   EXPECT_EQ(m.mode, Mode::traded);

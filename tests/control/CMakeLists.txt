@@ -7,6 +7,9 @@ contourd_test(control_test
   control_law_test.cpp
   tool_pose_test.cpp
   surface_fit_test.cpp
+  command_chain_test.cpp
+  tool_predictor_test.cpp
+  blind_horizon_test.cpp
   LIBS contourd_control)
 # Its own executable: it replaces malloc and friends to count heap calls.
-contourd_test(surface_fit_alloc_test surface_fit_alloc_test.cpp LIBS contourd_control contourd_fakes)
+contourd_test(prediction_alloc_test prediction_alloc_test.cpp LIBS contourd_control contourd_fakes)

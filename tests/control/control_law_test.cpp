@@ -31,7 +31,7 @@ MotionParams motion(Mode mode) {
 }
 
 ControlInput stick(double jx, double jy, bool button, double dz, double tx, double ty) {
-  return ControlInput{jx, jy, button, dz, tx, ty};
+  return ControlInput{jx, jy, button, dz, tx, ty, {}};
 }
 
 TEST(ControlLaw, SharedModeHandComputedFlatPlate) {
@@ -173,6 +173,97 @@ TEST(ControlLaw, SetpointsMoveTheErrorWithoutKick) {
   const ControlOutput c = sup.step(stick(0, 0, false, 0, 0, 0));
   EXPECT_DOUBLE_EQ(c.ddz_mm, -2.0);  // P * (0 - 4), no derivative kick
   EXPECT_DOUBLE_EQ(c.s, 0.6);        // |e| = 4 of 10
+}
+
+// ---- the predictive mode (issue 14) ----
+
+PredictionParams predictive() {
+  PredictionParams p;
+  p.enabled = true;
+  p.gain = 0.5;
+  p.lag_s = 0.75;
+  p.horizon_start_mm = 50.0;
+  p.horizon_min_mm = 10.0;
+  p.horizon_max_mm = 150.0;
+  p.horizon_growth_mm_s = 10.0;
+  p.measured_free_scale = 1.5;
+  p.measured_stop_scale = 2.5;
+  return p;
+}
+
+ControlInput predicted(ControlInput in, double dz, double tx, double ty, double dz_end,
+                       double tx_end, double ty_end, double ahead_mm = 0.0) {
+  in.prediction.status = PredictionStatus::ok;
+  in.prediction.dz_mm = dz;
+  in.prediction.theta_x_deg = tx;
+  in.prediction.theta_y_deg = ty;
+  in.prediction.dz_end_mm = dz_end;
+  in.prediction.theta_x_end_deg = tx_end;
+  in.prediction.theta_y_end_deg = ty_end;
+  in.prediction.ahead_mm = ahead_mm;
+  return in;
+}
+
+TEST(ControlLaw, WithoutAnOkPredictionThePredictiveModeIsThePapersLaw) {
+  ControlLaw paper(p_gains(0.3), motion(Mode::shared), period);
+  ControlLaw law(p_gains(0.3), motion(Mode::shared), period, predictive());
+  ControlInput in = stick(0.5, 0.2, true, 1.0, 2.0, -3.0);
+  in.prediction.status = PredictionStatus::fit_refused;
+  in.prediction.dz_mm = 9.0;  // ignored
+  const ControlOutput a = paper.step(stick(0.5, 0.2, true, 1.0, 2.0, -3.0));
+  const ControlOutput b = law.step(in);
+  EXPECT_FALSE(b.predicted);
+  EXPECT_DOUBLE_EQ(a.ddz_mm, b.ddz_mm);
+  EXPECT_DOUBLE_EQ(a.dtheta_x_deg, b.dtheta_x_deg);
+  EXPECT_DOUBLE_EQ(a.dtheta_y_deg, b.dtheta_y_deg);
+  EXPECT_DOUBLE_EQ(a.s, b.s);
+  EXPECT_DOUBLE_EQ(a.ddx_mm, b.ddx_mm);
+}
+
+TEST(ControlLaw, PredictiveCorrectionsAreTheStepsChangeAndTheGainOfWhatIsInFlight) {
+  // Predicted after this step: dz 1.2, theta_x 0.4, theta_y -2.0; at the end of the path now:
+  // 1.0, 0.5, -1.0. Correction = after - (1 - gain) * end: 0.7, 0.15, -1.5.
+  ControlLaw law(p_gains(0.3), motion(Mode::shared), period, predictive());
+  const ControlOutput o =
+      law.step(predicted(stick(0, 0, true, 0.2, 0.1, -0.3), 1.2, 0.4, -2.0, 1.0, 0.5, -1.0));
+  ASSERT_TRUE(o.predicted);
+  EXPECT_NEAR(o.ddz_mm, 0.7, 1e-12);
+  EXPECT_NEAR(o.dtheta_x_deg, 0.15, 1e-12);
+  EXPECT_NEAR(o.dtheta_y_deg, -1.5, 1e-12);
+  EXPECT_NEAR(o.s, 1.0, 1e-12);  // nothing clipped, measured errors small, standing still
+  // The PIDs ran on the measured errors all the same (their terms stay current).
+  EXPECT_NEAR(o.pid_dz.error, 0.2, 1e-12);
+}
+
+TEST(ControlLaw, PredictiveMotionPriorityCountsWhatTheOutputLimitKeepsBack) {
+  AxisGains g = p_gains(0.3);
+  g.dz.output_limit = 1.0;
+  ControlLaw law(g, motion(Mode::shared), period, predictive());
+  // dz wants 4 mm (all of it this step's: nothing left at the end of the path), gets 1: 3 mm
+  // remain of dz_max 10 -> s = 0.7.
+  const ControlOutput o =
+      law.step(predicted(stick(0, 0, true, 0.0, 0.0, 0.0), 4.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+  EXPECT_NEAR(o.ddz_mm, 1.0, 1e-12);
+  EXPECT_NEAR(o.s, 0.7, 1e-12);
+}
+
+TEST(ControlLaw, PredictiveMotionPrioritySlowsOnlyForLargeMeasuredErrors) {
+  // Measured theta_y 20 deg with theta_y_max 20: free up to 1.5 x 20 = 30, so no slowing;
+  // 40 deg: (2.5 x 20 - 40) / (1 x 20) = 0.5 (and the horizon shrinks; standing still here).
+  ControlLaw law(p_gains(0.3), motion(Mode::shared), period, predictive());
+  EXPECT_NEAR(law.step(predicted(stick(0, 0, true, 0, 0, 20.0), 0, 0, 0, 0, 0, 0)).s, 1.0, 1e-12);
+  EXPECT_NEAR(law.step(predicted(stick(0, 0, true, 0, 0, 40.0), 0, 0, 0, 0, 0, 0)).s, 0.5, 1e-12);
+}
+
+TEST(ControlLaw, PredictiveSpeedKeepsTheCommandWithinTheBlindHorizon) {
+  // Full stick, 100 mm/s: the command would execute 100 x (0.75 + 0.15) = 90 mm beyond the
+  // newest contact; the horizon starts at 50 mm and grows 10 mm/s x 0.15 s in this error-free
+  // cycle: s = 51.5 / 90.
+  ControlLaw law(p_gains(0.3), motion(Mode::shared), period, predictive());
+  const ControlOutput o =
+      law.step(predicted(stick(1, 0, true, 0, 0, 0), 0, 0, 0, 0, 0, 0, /*ahead_mm=*/80.0));
+  EXPECT_NEAR(o.s, 51.5 / 90.0, 1e-9);
+  EXPECT_NEAR(o.speed_mm_s, 100.0 * 51.5 / 90.0, 1e-9);
 }
 
 }  // namespace

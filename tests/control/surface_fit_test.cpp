@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace contourd::control {
 namespace {
@@ -104,6 +105,80 @@ TEST(SurfaceFit, TheRingKeepsTheNewestSamples) {
   ASSERT_TRUE(p.ok()) << to_string(p.status);
   EXPECT_NEAR(p.height_mm, 0.0, 1e-9);
   EXPECT_NEAR(p.slope, 0.0, 1e-9);
+}
+
+TEST(SurfaceFit, ACubicIsPredictedExactlyOnceItsSpanIsReached) {
+  // h = 1e-4 x^3: the curvature grows ahead; a quadratic cannot see that, a cubic can.
+  const Profile cubic{[](double x) { return 1e-4 * x * x * x; },
+                      [](double x) { return 3e-4 * x * x; }};
+  SurfaceFitLimits limits;
+  limits.cubic_span_mm = 30.0;
+  limits.max_extrapolation = 2.0;
+  const SurfaceFit fit = sampled(cubic, -40.0, 0.0, 2.0, limits);
+  const SurfacePrediction p = fit.predict(Vec3::Zero(), along_x, up_z, 40.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_NEAR(p.point_mm.z(), cubic.h(40.0), 1e-7);
+  EXPECT_NEAR(p.slope, cubic.dh(40.0), 1e-9);
+  // The curvature at 40 mm ahead (larger than at the newest sample): h'' / (1 + h'^2)^1.5.
+  EXPECT_NEAR(p.curvature_per_mm, 6e-4 * 40.0 / std::pow(1.0 + std::pow(cubic.dh(40.0), 2), 1.5),
+              1e-9);
+  SurfaceFitLimits quadratic = limits;
+  quadratic.cubic_span_mm = 0.0;
+  quadratic.max_rms_residual_mm = 10.0;
+  quadratic.max_rms_normal_error_deg = 10.0;
+  const SurfacePrediction q =
+      sampled(cubic, -40.0, 0.0, 2.0, quadratic).predict(Vec3::Zero(), along_x, up_z, 40.0);
+  EXPECT_GT(std::abs(q.point_mm.z() - cubic.h(40.0)), 0.5);
+}
+
+TEST(SurfaceFit, AParabolasCurvatureIsOneOverItsRadius) {
+  // h = x^2 / (2 R), R = 125 mm: at its vertex the curvature is 1 / R.
+  const Profile parabola{[](double x) { return 0.004 * x * x; },
+                         [](double x) { return 0.008 * x; }};
+  const SurfaceFit fit = sampled(parabola, -20.0, 0.0, 1.0);
+  const SurfacePrediction p = fit.predict(Vec3::Zero(), along_x, up_z, 0.0);
+  ASSERT_TRUE(p.ok());
+  EXPECT_NEAR(p.curvature_per_mm, 1.0 / 125.0, 1e-9);
+}
+
+TEST(SurfaceFit, OnlyTheWindowAndTheNewestSamplesAreFitted) {
+  // Behind a step: a plane 5 mm lower, then the level floor the tool is on now.
+  const Profile low{[](double) { return -5.0; }, [](double) { return 0.0; }};
+  const Profile floor{[](double) { return 0.0; }, [](double) { return 0.0; }};
+  SurfaceFitLimits limits;
+  limits.max_rms_residual_mm = 100.0;
+  SurfaceFit fit(limits);
+  for (double x = -60.0; x < -30.0; x += 2.0) fit.add(sample_at(low, x));
+  for (double x = -30.0; x <= 0.0; x += 2.0) fit.add(sample_at(floor, x));
+  EXPECT_GT(std::abs(fit.predict(Vec3::Zero(), along_x, up_z, 10.0, 0.0).height_mm), 0.1);
+  const SurfacePrediction windowed = fit.predict(Vec3::Zero(), along_x, up_z, 10.0, 25.0);
+  ASSERT_TRUE(windowed.ok());
+  EXPECT_NEAR(windowed.height_mm, 0.0, 1e-9);
+  EXPECT_EQ(windowed.samples, 13u);  // x = -24 ... 0
+  limits.max_samples = 10;
+  SurfaceFit newest(limits);
+  for (double x = -60.0; x < -30.0; x += 2.0) newest.add(sample_at(low, x));
+  for (double x = -30.0; x <= 0.0; x += 2.0) newest.add(sample_at(floor, x));
+  const SurfacePrediction p = newest.predict(Vec3::Zero(), along_x, up_z, 10.0);
+  ASSERT_TRUE(p.ok());
+  EXPECT_NEAR(p.height_mm, 0.0, 1e-9);
+  EXPECT_EQ(p.samples, 10u);
+}
+
+TEST(SurfaceFit, OneContactIsATangentPlaneWhenAllowed) {
+  // The tool standing on a 10 deg slope: its one contact and normal give the plane.
+  SurfaceFitLimits limits;
+  limits.min_samples = 1;
+  limits.min_span_mm = 0.0;
+  limits.max_extrapolation = std::numeric_limits<double>::infinity();
+  SurfaceFit fit(limits);
+  const double slope = std::tan(deg_to_rad(10.0));
+  fit.add(SurfaceSample{Vec3(5, 0, 1), Vec3(-slope, 0.0, 1.0).normalized()});
+  const SurfacePrediction p = fit.predict(Vec3(5, 0, 1), along_x, up_z, 20.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_NEAR(p.point_mm.z(), 1.0 + 20.0 * slope, 1e-9);
+  EXPECT_NEAR(p.slope, slope, 1e-9);
+  EXPECT_NEAR(p.curvature_per_mm, 0.0, 1e-12);
 }
 
 TEST(SurfaceFit, RefusesWhatItCannotSee) {

@@ -137,7 +137,7 @@ TEST_F(DaemonTest, FramesMatchTheControlLawCycleByCycle) {
     ++motion_frames;
     // Programmed mode, stick neutral and released: the programmed direction and speed.
     const control::ControlOutput c =
-        reference.step(control::ControlInput{0, 0, false, r.dz, r.tx, r.ty});
+        reference.step(control::ControlInput{0, 0, false, r.dz, r.tx, r.ty, {}});
     expect_frame_matches(f, c, k);
   }
   EXPECT_GE(motion_frames, 55) << "motion starts on the second cycle after connecting";
@@ -167,8 +167,8 @@ TEST_F(DaemonTest, SharedModeFollowsTheScriptedJoystickThroughSdl) {
     const bool deflected = k >= 5;
     deflected_cycles += deflected ? 1 : 0;
     const control::ControlOutput c =
-        reference.step(deflected ? control::ControlInput{0.5, -0.25, true, r.dz, r.tx, r.ty}
-                                 : control::ControlInput{0, 0, false, r.dz, r.tx, r.ty});
+        reference.step(deflected ? control::ControlInput{0.5, -0.25, true, r.dz, r.tx, r.ty, {}}
+                                 : control::ControlInput{0, 0, false, r.dz, r.tx, r.ty, {}});
     expect_frame_matches(f, c, k);
   }
   EXPECT_EQ(deflected_cycles, 25);

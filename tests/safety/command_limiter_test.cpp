@@ -45,21 +45,39 @@ TEST(CommandLimiter, PassesAStepInsideEveryLimitUnchanged) {
 TEST(CommandLimiter, ShortensALongStepKeepingItsDirection) {
   CommandLimiter limiter(wide_box(), 0.15);  // 20 mm < 250 mm/s * 0.15 s = 37.5 mm
   const protocol::CommandFrame f = limiter.motion(step(30, 40, 0));  // 50 mm -> 20 mm
-  EXPECT_NEAR(f.ddx_mm, 12.0, 1e-5);
-  EXPECT_NEAR(f.ddy_mm, 16.0, 1e-5);
+  const double inside = 1.0 - CommandLimiter::float_margin;
+  EXPECT_NEAR(f.ddx_mm, 12.0 * inside, 1e-5);
+  EXPECT_NEAR(f.ddy_mm, 16.0 * inside, 1e-5);
   EXPECT_TRUE(limiter.last_report().step_scaled);
 }
 
 TEST(CommandLimiter, TheHardSpeedCapBindsAtShortCycles) {
   // At 4 ms, 250 mm/s is 1 mm per move, well inside the 20 mm step limit.
   CommandLimiter limiter(wide_box(), 0.004);
-  EXPECT_DOUBLE_EQ(limiter.max_translation_mm(), 1.0);
+  const double inside = 1.0 - CommandLimiter::float_margin;
+  // 250 mm/s over the move time as the frame carries it (a float).
+  EXPECT_NEAR(limiter.max_translation_mm(), 250.0 * static_cast<double>(0.004f) * inside, 1e-12);
   const protocol::CommandFrame f = limiter.motion(step(0, 0.6, 0.8 * 3));  // |(0, 0.6, 2.4)|
   const double length = std::sqrt(0.6 * 0.6 + 2.4 * 2.4);
-  EXPECT_NEAR(f.ddy_mm, 0.6 / length, 1e-6);
-  EXPECT_NEAR(f.ddz_mm, 2.4 / length, 1e-6);
+  EXPECT_NEAR(f.ddy_mm, 0.6 / length * inside, 1e-6);
+  EXPECT_NEAR(f.ddz_mm, 2.4 / length * inside, 1e-6);
   const double speed = std::sqrt(f.ddy_mm * f.ddy_mm + f.ddz_mm * f.ddz_mm) / f.move_time_s;
   EXPECT_LE(speed, hard_speed_cap_mm_s * (1 + 1e-6));
+}
+
+TEST(CommandLimiter, AStepAtTheSpeedCapPassesTheRobotsOwnFloatCheck) {
+  // rapid/ContourServer.mod: Sqrt(ddx^2 + ddy^2 + ddz^2) > MAX_SPEED_MM_S * move time rejects,
+  // in RAPID's 32-bit num. A 250 mm/s step with a small ddz, at 20 ms, as the predictive law
+  // sends at the cap: the robot once rejected it by a rounding.
+  CommandLimits limits = wide_box();
+  limits.max_step_mm = 5.0;
+  CommandLimiter limiter(limits, 0.02);
+  const protocol::CommandFrame f = limiter.motion(step(5.0, 0.0, 0.10864));
+  const float length = std::sqrt(f.ddx_mm * f.ddx_mm + f.ddy_mm * f.ddy_mm + f.ddz_mm * f.ddz_mm);
+  EXPECT_LE(length, 250.0f * f.move_time_s);
+  EXPECT_LE(length, 5.0f);
+  EXPECT_GT(length, 4.999f);  // and no more than a rounding shorter
+  EXPECT_TRUE(limiter.last_report().step_scaled);
 }
 
 TEST(CommandLimiter, ClampsEachRotationOnItsOwn) {

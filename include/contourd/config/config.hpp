@@ -89,6 +89,7 @@ struct Config {
   std::string source_path;  ///< the file it came from (for messages)
   CycleConfig cycle;
   control::AxisGains control;
+  control::PredictionParams prediction;  ///< control.prediction
   control::MotionParams motion;
   io::SdlJoystickOptions joystick;
   SensorsConfig sensors;

@@ -11,11 +11,21 @@
 //   manual     no compensation (setting up): the stick moves the tool in its own x-y plane.
 // In the operator-driven modes (shared, traded, manual) tangential motion needs the enabling
 // (dead-man) button held. Pure computation: no I/O, no allocation.
+//
+// Predictive mode (control.prediction, issue 14): when the ToolPredictor's readings for the
+// moment this command executes are ok, the corrections are gain x their predicted errors (within
+// the PIDs' output limits), the joystick moves in the predicted plate's plane, and the motion
+// priority is the product of the paper's factor on what remains of the predicted errors (plus the
+// fit's own residuals) and the paper's factor on the measured errors with limits
+// measured_limit_scale times wider. Otherwise the paper's law, unchanged; the PIDs run on the
+// measured errors in both, so that falling back is bumpless.
 #include <cstdint>
 
+#include "contourd/control/blind_horizon.hpp"
 #include "contourd/control/conventions.hpp"
 #include "contourd/control/params.hpp"
 #include "contourd/control/pid.hpp"
+#include "contourd/control/tool_predictor.hpp"
 
 namespace contourd::control {
 
@@ -26,6 +36,9 @@ struct ControlInput {
   double dz_mm = 0.0;   ///< measured extension from mid stroke
   double theta_x_deg = 0.0;
   double theta_y_deg = 0.0;
+  /// The predictive mode's readings once this cycle's command executes (ToolPredictor); the
+  /// paper's law runs unless it is ok and prediction is enabled.
+  ToolPrediction prediction;
 };
 
 /// The cycle's output: the 6 values for the robot plus what telemetry shows.
@@ -42,11 +55,13 @@ struct ControlOutput {
   Vec3 v_mm_s = Vec3::Zero();      ///< v before the motion priority
   Vec3 u_next = tool_axis();       ///< u' in the current tool frame
   PidTerms pid_dz, pid_theta_x, pid_theta_y;
+  bool predicted = false;  ///< the corrections came from the prediction, not the PIDs
 };
 
 class ControlLaw {
  public:
-  ControlLaw(const AxisGains& gains, const MotionParams& motion, double period_s);
+  ControlLaw(const AxisGains& gains, const MotionParams& motion, double period_s,
+             const PredictionParams& prediction = {});
 
   ControlOutput step(const ControlInput& in);
 
@@ -64,9 +79,14 @@ class ControlLaw {
  private:
   Vec3 tangential_velocity(const ControlInput& in, const Mat3& plate) const;
   void update_authority(double s);
+  /// The predictive corrections and motion priority (in.prediction ok): writes the corrections.
+  double predictive_step(const ControlInput& in, double speed_mm_s, double& ddz, double& dtheta_x,
+                         double& dtheta_y);
 
   MotionParams motion_;
+  PredictionParams prediction_;
   double period_s_;
+  BlindHorizon horizon_;
   Pid pid_dz_, pid_theta_x_, pid_theta_y_;
   Authority authority_ = Authority::operator_;
   bool authority_changed_ = false;

@@ -41,6 +41,27 @@ using vocabulary::to_string;
 /// Who decides tangential motion this cycle (traded control hands this over).
 enum class Authority : std::uint8_t { operator_, computer };
 
+/// The predictive mode (issue 14; tool_predictor.hpp and control_law.hpp explain the method).
+struct PredictionParams {
+  bool enabled = false;
+  double lag_s = 0.75;           ///< from the robot taking a command to the readings showing it
+  double gain = 0.5;             ///< of the error the commands in flight leave, corrected per cycle
+  double window_mm = 80.0;       ///< the surface is fitted over at most this much of the path ...
+  double window_min_mm = 20.0;   ///< ... and at least this much (as much as it predicts ahead)
+  std::size_t max_samples = 16;  ///< over at most this many of the newest contacts
+  double cubic_span_mm = 0.0;    ///< a cubic profile once the samples span this much (0: quadratic)
+  // The blind horizon (blind_horizon.hpp): how far beyond what the tool has touched it aims.
+  double horizon_start_mm = 50.0;     ///< after a reset
+  double horizon_min_mm = 10.0;       ///< never less (the tool keeps moving, slowly)
+  double horizon_max_mm = 150.0;      ///< never more
+  double horizon_growth_mm_s = 10.0;  ///< while the measured errors stay within their free level
+  double max_turn_deg = 10.0;         ///< the fitted normal may turn this much over it
+  // The measured errors (what the predictions of one lag ago left).
+  double measured_free_scale = 1.5;  ///< up to this many times motion.*_max they do not slow
+  double measured_stop_scale = 2.3;  ///< at this many times motion.*_max the tool stands still
+  bool operator==(const PredictionParams&) const = default;
+};
+
 struct MotionParams {
   Mode mode = Mode::shared;
   double v_max_mm_s = 100.0;              ///< maximum surface velocity (full joystick deflection)

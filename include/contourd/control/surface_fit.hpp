@@ -5,10 +5,11 @@
 //
 //   s = (p - from) . d        distance along the travel direction d from the reference point
 //   h = (p - from) . up       height above it, up perpendicular to d on the tool's side
-//   h(s) = h0 + h1 s + h2 s^2 (least squares over the heights, and over the slopes the normals
-//                               give, h'(s) = -(n . d) / (n . up), weighted by slope_weight_mm)
+//   h(s) = h0 + h1 s + h2 s^2 + h3 s^3  (least squares over the heights, and over the slopes the
+//          normals give, h'(s) = -(n . d) / (n . up), weighted by slope_weight_mm)
 //
-// A linear profile (h2 = 0) is fitted while the samples span less than quadratic_span_mm. The
+// A linear profile (h2 = h3 = 0) is fitted while the samples span less than quadratic_span_mm, a
+// quadratic (h3 = 0) below cubic_span_mm. The
 // prediction `ahead_mm` beyond the reference point gives the height, the slope and the normal
 // there (its component across the travel from the newest normals), and says whether it can be
 // trusted: enough samples, spread along the travel, height residuals and normal disagreement
@@ -33,12 +34,17 @@ struct SurfaceSample {
 
 struct SurfaceFitLimits {
   std::size_t min_samples = 6;
-  double min_span_mm = 5.0;               ///< samples spread at least this far along the travel
-  double quadratic_span_mm = 20.0;        ///< below this span the profile is fitted as a line
-  double slope_weight_mm = 10.0;          ///< a slope error of 1 weighs as a height error of this
+  double min_span_mm = 5.0;         ///< samples spread at least this far along the travel
+  double quadratic_span_mm = 20.0;  ///< below this span the profile is fitted as a line
+  double cubic_span_mm = 0.0;     ///< from this span on a cubic (0: never): curvature that changes
+  double slope_weight_mm = 10.0;  ///< a slope error of 1 weighs as a height error of this
   double max_rms_residual_mm = 0.5;       ///< height residual, RMS over the samples
   double max_rms_normal_error_deg = 3.0;  ///< measured against fitted normal, along the travel
   double max_extrapolation = 1.0;         ///< predict at most this many spans beyond the newest
+  /// Fit only the samples at most this far behind the newest along the travel (0: all of them):
+  /// a quadratic describes a curved surface over a short stretch, not over the whole ring.
+  double window_mm = 0.0;
+  std::size_t max_samples = 0;  ///< fit at most this many of the newest samples (0: all)
 };
 
 enum class SurfaceFitStatus : std::uint8_t {
@@ -62,6 +68,7 @@ struct SurfacePrediction {
   double rms_residual_mm = 0.0;
   double rms_normal_error_deg = 0.0;
   double span_mm = 0.0;
+  double curvature_per_mm = 0.0;  ///< |1/radius| of the profile, the most of newest and ahead
   std::size_t samples = 0;
   bool ok() const { return status == SurfaceFitStatus::ok; }
 };
@@ -81,7 +88,12 @@ class SurfaceFit {
   /// The surface `ahead_mm` beyond `from_mm` along `travel`, with `up` the side of the surface the
   /// tool is on (both unit, orthogonal to each other).
   SurfacePrediction predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
-                            double ahead_mm) const;
+                            double ahead_mm) const {
+    return predict(from_mm, travel, up, ahead_mm, limits_.window_mm);
+  }
+  /// The same over another window (0: every sample).
+  SurfacePrediction predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
+                            double ahead_mm, double window_mm) const;
 
  private:
   const SurfaceSample& at(std::size_t i) const {  // 0: oldest

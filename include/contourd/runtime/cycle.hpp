@@ -90,6 +90,7 @@ class Cycle {
     Decision decision;
     Setpoints setpoints;
     control::ControlOutput output;
+    control::ToolPrediction prediction;
     protocol::CommandFrame frame{};
     bool workspace_held = false;
     io::SendStatus sent = io::SendStatus::not_connected;
@@ -106,6 +107,12 @@ class Cycle {
   void limit(Trace& t);
   void send(Trace& t);
   void record(const Trace& t);
+  void observe_status(const Trace& t);
+  /// An instant of this cycle on the run clock (the predictor's time base: the robot's clock
+  /// when it gives the sync, so that lockstep runs keep the robot's timing), seconds.
+  static double run_seconds(const Trace& t, util::Nanos t_ns) {
+    return static_cast<double>(t.run_time + (t_ns - t.t_sync)) * 1e-9;
+  }
   void log_link_changes();
   void report_datagrams(const io::LinkStats& ls);
 
@@ -114,6 +121,7 @@ class Cycle {
   TelemetryChannel& telemetry_;
   CycleInputs& inputs_;
   control::ControlLaw control_law_;
+  control::ToolPredictor predictor_;
   control::AxisGains gains_;
   StateMachine machine_;
   FaultMonitor faults_;
@@ -136,6 +144,8 @@ class Cycle {
   bool reset_button_was_down_ = false;
   bool joystick_was_late_ = false;
   bool at_workspace_limit_ = false;
+  std::uint64_t status_frames_seen_ = 0;
+  control::Vec3 last_step_tool_mm_ = control::Vec3::Zero();  ///< tangential step last cycle
   double last_good_dz_mm_ =
       0;  ///< extension of the last good reading: the TCP while a sensor fails
 };

@@ -45,6 +45,11 @@ struct TelemetryRecord {
   bool overrun = false;
   bool workspace_limit = false;  ///< translation held back at the workspace box
   Fault fault = Fault::none;
+  /// The predictive mode: ToolPredictor's status ("off", "ok", or why not: a string literal),
+  /// its predicted readings once this cycle's command executes, and how far ahead that is.
+  const char* prediction = "off";
+  double pred_dz_mm = 0, pred_theta_x_deg = 0, pred_theta_y_deg = 0;
+  double ahead_mm = 0;
 };
 
 enum class LogLevel : std::uint8_t { debug, info, warn, error };

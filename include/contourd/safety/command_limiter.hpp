@@ -48,6 +48,9 @@ class CommandLimiter {
 
   const LimitReport& last_report() const { return report_; }
   /// The longest translation a frame may carry, mm.
+  /// The robot checks a step in 32-bit floats against its own limits: the limiter stays this
+  /// much (relative, about 40 float roundings) inside them, so that a step at the cap passes.
+  static constexpr double float_margin = 4e-6;
   double max_translation_mm() const { return max_translation_mm_; }
 
  private:

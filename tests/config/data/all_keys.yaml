@@ -35,6 +35,21 @@ control:
     output_limit_deg: 2.5
     anti_windup: back_calculation
     tracking_time_s: 3
+  prediction:
+    enabled: false
+    lag_s: 0.6
+    gain: 0.4
+    window_mm: 90
+    window_min_mm: 25
+    max_samples: 12
+    cubic_span_mm: 45
+    horizon_start_mm: 40
+    horizon_min_mm: 8
+    horizon_max_mm: 120
+    horizon_growth_mm_s: 15
+    max_turn_deg: 9
+    measured_free_scale: 1.4
+    measured_stop_scale: 2.2
 motion:
   mode: traded
   v_max_mm_s: 120

@@ -1,0 +1,106 @@
+#pragma once
+// The predictive mode's model (issue 14): what the tool will read once the command computed now
+// has been executed, some lag from now.
+//
+//   1. The commanded path (CommandChain): every command sent, anchored to the targets the robot's
+//      status frames report. Its end is where this cycle's command starts from: the corrections
+//      still in flight are in it (Smith-predictor style), so the same error is not corrected
+//      again while the first correction is still queued.
+//   2. Contact samples: a reading taken at t was made with the robot at the commanded path's
+//      pose of t - L. There the plate pivot is at mid + R (0, 0, dz) and the surface normal
+//      (towards the tool) R Rx(theta_x) Ry(theta_y) (0, 0, -1), in the base frame, L = lag_s.
+//   3. The surface ahead (SurfaceFit): a quadratic height profile along the travel, over the
+//      newest window_mm of the path, predicts the surface point P* and normal n* under the end of
+//      the commanded path plus this cycle's tangential step.
+//   4. The predicted readings there, with the tool as commanded (mid point M, axes R), and the
+//      same at the end of the path before this cycle's step (one fit, two points):
+//        dz      = (M - P*) . n* / (-z . n*)          (the shaft reaches out to the surface)
+//        theta   = the plate angles that make R^T n* the plate normal (conventions.hpp):
+//                  n_tool = R^T n*,  theta_y = asin(-n_tool.x),  theta_x = atan2(n_tool.y,
+//                  -n_tool.z)
+//
+// What it assumes: the lag is constant over a run; the surface is smooth over the window and the
+// distance ahead (lag x speed); the robot executes the commanded path (its servo follows it
+// closely). It cannot see an edge or a step before the tool has touched it, nor a curvature that
+// changes within the distance ahead. When it cannot predict it says why (status) and the law
+// falls back to the paper's. Pure computation, fixed size, no allocation.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "contourd/control/command_chain.hpp"
+#include "contourd/control/params.hpp"
+#include "contourd/control/surface_fit.hpp"
+
+namespace contourd::control {
+
+enum class PredictionStatus : std::uint8_t {
+  off,              ///< prediction disabled
+  no_robot_target,  ///< no status frame since the last reset: the commanded path is unknown
+  history_short,    ///< the commanded path does not yet reach back one lag
+  fit_refused,      ///< SurfaceFit refused (its status says why)
+  tool_off_normal,  ///< the tool axis more than 60 deg from the predicted normal
+  ok,
+};
+
+struct ToolPrediction {
+  PredictionStatus status = PredictionStatus::off;
+  SurfaceFitStatus fit = SurfaceFitStatus::too_few_samples;
+  /// The readings predicted once this cycle's command has executed, its corrections not applied.
+  double dz_mm = 0.0;
+  double theta_x_deg = 0.0;
+  double theta_y_deg = 0.0;
+  /// The same at the end of the commanded path, before this cycle's tangential step: the error
+  /// the commands in flight leave (the rest, above, is what this cycle's step adds to it).
+  double dz_end_mm = 0.0;
+  double theta_x_end_deg = 0.0;
+  double theta_y_end_deg = 0.0;
+  double ahead_mm = 0.0;         ///< from the newest contact to the predicted point
+  double rms_residual_mm = 0.0;  ///< the fit's quality (SurfacePrediction)
+  double rms_normal_error_deg = 0.0;
+  double span_mm = 0.0;           ///< how much of the path the fit has seen
+  double curvature_per_mm = 0.0;  ///< the fitted profile's, newest contact and ahead
+  bool ok() const { return status == PredictionStatus::ok; }
+};
+
+/// "ok", "off", ..., or the fit's reason when it refused ("too_few_samples", ...).
+const char* to_string(const ToolPrediction& p);
+
+class ToolPredictor {
+ public:
+  explicit ToolPredictor(const PredictionParams& params);
+
+  /// Forget the path and the surface (a reconnect, a stop, a fault reset).
+  void reset();
+  /// A status frame: the robot's target after command `seq` (seq 0: a connection's first
+  /// frame), TCP position and orientation in the base frame, at time `t_s`.
+  void robot_target(std::uint32_t seq, const Vec3& tcp_mm, const Mat3& rot, double t_s);
+  /// A command sent at `t_s`.
+  void command_sent(std::uint32_t seq, const ChainStep& step, double t_s);
+  /// A reading taken at `t_s`: one contact sample.
+  void observe(double dz_mm, double theta_x_deg, double theta_y_deg, double t_s);
+  /// The readings once a command from the end of the path, moving the tool by `step_tool_mm`
+  /// (tool frame) and correcting nothing, has executed.
+  ToolPrediction predict(const Vec3& step_tool_mm) const;
+
+  const CommandChain& chain() const { return chain_; }
+  const PredictionParams& params() const { return params_; }
+
+ private:
+  struct Sent {
+    std::uint32_t seq = 0;
+    double tool_dz_mm = 0.0;
+  };
+  static constexpr std::size_t sent_memory = 16;
+
+  PredictionParams params_;
+  CommandChain chain_;
+  SurfaceFit fit_;
+  std::array<Sent, sent_memory> sent_{};  ///< tool extension per seq: to start from any status
+  std::size_t sent_head_ = 0;
+  double tool_dz_mm_ = 0.0;  ///< the extension in force after the newest command
+  bool have_sample_ = false;
+  SurfaceSample newest_;
+};
+
+}  // namespace contourd::control

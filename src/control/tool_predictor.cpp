@@ -1,0 +1,160 @@
+#include "contourd/control/tool_predictor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace contourd::control {
+namespace {
+
+/// The tool axis this far from the predicted normal (cos 60 deg) makes the predicted extension
+/// meaningless: the tool is not standing on the surface.
+constexpr double min_axis_cos = 0.5;
+
+SurfaceFitLimits fit_limits(const PredictionParams& p) {
+  SurfaceFitLimits l;
+  l.window_mm = p.window_mm;
+  l.cubic_span_mm = p.cubic_span_mm;
+  l.max_samples = p.max_samples;
+  // One contact with its normal is already a tangent plane; how far ahead it may be trusted is
+  // the motion priority's business (the blind horizon), not a refusal.
+  l.min_samples = 1;
+  l.min_span_mm = 0.0;
+  l.quadratic_span_mm = 5.0;  // the normals give the slope: a curvature over a short span already
+  l.max_extrapolation = std::numeric_limits<double>::infinity();
+  return l;
+}
+
+}  // namespace
+
+const char* to_string(const ToolPrediction& p) {
+  switch (p.status) {
+    case PredictionStatus::off:
+      return "off";
+    case PredictionStatus::no_robot_target:
+      return "no_robot_target";
+    case PredictionStatus::history_short:
+      return "history_short";
+    case PredictionStatus::fit_refused:
+      return to_string(p.fit);
+    case PredictionStatus::tool_off_normal:
+      return "tool_off_normal";
+    case PredictionStatus::ok:
+      return "ok";
+  }
+  return "unknown";
+}
+
+ToolPredictor::ToolPredictor(const PredictionParams& params)
+    : params_(params), fit_(fit_limits(params)) {}
+
+void ToolPredictor::reset() {
+  chain_.clear();
+  fit_.clear();
+  have_sample_ = false;
+}
+
+void ToolPredictor::robot_target(std::uint32_t seq, const Vec3& tcp_mm, const Mat3& rot,
+                                 double t_s) {
+  if (chain_.started()) {
+    chain_.anchor(seq, tcp_mm, rot, t_s);
+    return;
+  }
+  // Start only from the target after the newest command sent (none in flight that the chain would
+  // miss): a connection's first frame, or a status answering the newest command.
+  if (seq == 0) {
+    chain_.start(pose_from_tcp(tcp_mm, rot, 0.0), t_s);
+    return;
+  }
+  const Sent& newest = sent_[(sent_head_ + sent_memory - 1) % sent_memory];
+  if (newest.seq == seq) chain_.start(pose_from_tcp(tcp_mm, rot, newest.tool_dz_mm), t_s);
+}
+
+void ToolPredictor::command_sent(std::uint32_t seq, const ChainStep& step, double t_s) {
+  if (step.motion) tool_dz_mm_ = step.dz_mm;
+  sent_[sent_head_] = Sent{seq, tool_dz_mm_};
+  sent_head_ = (sent_head_ + 1) % sent_memory;
+  chain_.sent(seq, step, t_s);
+}
+
+void ToolPredictor::observe(double dz_mm, double theta_x_deg, double theta_y_deg, double t_s) {
+  if (!std::isfinite(dz_mm) || !std::isfinite(theta_x_deg) || !std::isfinite(theta_y_deg)) return;
+  if (!chain_.started()) return;
+  const Mat3 plate = plate_orientation(theta_x_deg, theta_y_deg);
+  const auto reconstruct = [&](double lag_s) {
+    ChainPose executed;
+    chain_.at(t_s - lag_s, executed);
+    SurfaceSample s;
+    s.point_mm = executed.mid_mm + executed.rot * Vec3(0.0, 0.0, dz_mm);
+    s.normal = executed.rot * plate * Vec3(0.0, 0.0, -1.0);
+    return s;
+  };
+  const SurfaceSample s = reconstruct(params_.lag_s);
+  fit_.add(s);
+  newest_ = s;
+  have_sample_ = true;
+}
+
+ToolPrediction ToolPredictor::predict(const Vec3& step_tool_mm) const {
+  ToolPrediction out;
+  if (!params_.enabled) return out;
+  if (!chain_.started()) {
+    out.status = PredictionStatus::no_robot_target;
+    return out;
+  }
+  if (!have_sample_) {
+    out.status = PredictionStatus::history_short;
+    return out;
+  }
+  const ChainPose& end = chain_.end();
+  const Vec3 mid = end.mid_mm + end.rot * step_tool_mm;
+  const Vec3& up = newest_.normal;
+  const Vec3 rel = mid - newest_.point_mm;
+  Vec3 along = rel - rel.dot(up) * up;
+  if (along.norm() < 1e-6) along = end.rot.col(0) - end.rot.col(0).dot(up) * up;  // standing still
+  const Vec3 travel = along.normalized();
+  out.ahead_mm = rel.dot(travel);
+
+  // Fit over about as much of the path as the prediction reaches beyond it: a short stretch when
+  // slow (less bias where the curvature changes), a long one when fast (less noise). A surface
+  // that curves faster than that can describe: halve it, down to window_min_mm.
+  double window_mm = std::clamp(out.ahead_mm, params_.window_min_mm, params_.window_mm);
+  SurfacePrediction surface = fit_.predict(newest_.point_mm, travel, up, out.ahead_mm, window_mm);
+  while ((surface.status == SurfaceFitStatus::poor_heights ||
+          surface.status == SurfaceFitStatus::inconsistent_normals) &&
+         window_mm / 2.0 >= params_.window_min_mm) {
+    window_mm /= 2.0;
+    surface = fit_.predict(newest_.point_mm, travel, up, out.ahead_mm, window_mm);
+  }
+  out.fit = surface.status;
+  out.rms_residual_mm = surface.rms_residual_mm;
+  out.rms_normal_error_deg = surface.rms_normal_error_deg;
+  out.span_mm = surface.span_mm;
+  out.curvature_per_mm = surface.curvature_per_mm;
+  if (!surface.ok()) {
+    out.status = PredictionStatus::fit_refused;
+    return out;
+  }
+  const SurfacePrediction at_end = fit_.predict(
+      newest_.point_mm, travel, up, (end.mid_mm - newest_.point_mm).dot(travel), window_mm);
+  const auto readings = [&end](const Vec3& tool_mid, const SurfacePrediction& sp, double& dz,
+                               double& theta_x, double& theta_y) {
+    const Vec3& n = sp.normal;
+    const double axis_cos = -end.rot.col(2).dot(n);
+    if (axis_cos < min_axis_cos) return false;
+    dz = (tool_mid - sp.point_mm).dot(n) / axis_cos;
+    const Vec3 n_tool = end.rot.transpose() * n;
+    theta_y = rad_to_deg(std::asin(std::clamp(-n_tool.x(), -1.0, 1.0)));
+    theta_x = rad_to_deg(std::atan2(n_tool.y(), -n_tool.z()));
+    return true;
+  };
+  if (!readings(mid, surface, out.dz_mm, out.theta_x_deg, out.theta_y_deg) ||
+      !readings(end.mid_mm, at_end, out.dz_end_mm, out.theta_x_end_deg, out.theta_y_end_deg)) {
+    out.status = PredictionStatus::tool_off_normal;
+    return out;
+  }
+  out.status = PredictionStatus::ok;
+  return out;
+}
+
+}  // namespace contourd::control

@@ -1,0 +1,119 @@
+// control::ToolPredictor on a robot whose execution the test writes down in closed form: the
+// commands in flight (Smith-predictor style), a tilted plane ahead, the statuses that refuse.
+#include "contourd/control/tool_predictor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace contourd::control {
+namespace {
+
+const Mat3 down = rot_x(deg_to_rad(180.0));  // tool z = base -z, tool x = base x
+
+PredictionParams enabled(double lag_s) {
+  PredictionParams p;
+  p.enabled = true;
+  p.lag_s = lag_s;
+  return p;
+}
+
+ChainStep translation(double ddx, double ddz, double dz) {
+  return ChainStep{ddx, 0.0, ddz, dz, 0.0, 0.0, true};
+}
+
+TEST(ToolPredictor, SaysWhyItCannotPredict) {
+  ToolPredictor off(PredictionParams{});
+  EXPECT_EQ(off.predict(Vec3::Zero()).status, PredictionStatus::off);
+
+  ToolPredictor p(enabled(0.5));
+  EXPECT_EQ(p.predict(Vec3::Zero()).status, PredictionStatus::no_robot_target);
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  EXPECT_EQ(p.predict(Vec3::Zero()).status, PredictionStatus::history_short);
+  p.observe(5.0, 0.0, 0.0, 0.1);
+  EXPECT_EQ(p.predict(Vec3::Zero()).status, PredictionStatus::ok);
+  p.reset();
+  const ToolPrediction after_reset = p.predict(Vec3::Zero());
+  EXPECT_EQ(after_reset.status, PredictionStatus::no_robot_target);
+  EXPECT_STREQ(to_string(after_reset), "no_robot_target");
+  // After a reset it starts again only from a status answering the newest command sent.
+  p.command_sent(7, translation(0, 0, 1.0), 1.0);
+  p.command_sent(8, translation(0, 0, 1.0), 1.1);
+  p.robot_target(7, Vec3(0, 0, 5), down, 1.2);
+  EXPECT_FALSE(p.chain().started());
+  p.robot_target(8, Vec3(0, 0, 5), down, 1.3);
+  EXPECT_TRUE(p.chain().started());
+}
+
+TEST(ToolPredictor, SubtractsTheCorrectionsStillInFlight) {
+  // A floor at z = 0 and the tool 5 mm above it at mid stroke: the shaft reaches out 5 mm. A
+  // correction of 3 mm down is sent and not yet executed (lag 0.5 s): the reading still says 5,
+  // the prediction for the next command says 2.
+  ToolPredictor p(enabled(0.5));
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  p.command_sent(1, translation(0, 3.0, 5.0), 0.1);
+  p.robot_target(1, Vec3(0, 0, 5 - 5.0 - 3.0), down, 0.15);  // its TCP, 5 mm out, 3 mm down
+  p.observe(5.0, 0.0, 0.0, 0.2);
+  const ToolPrediction pr = p.predict(Vec3::Zero());
+  ASSERT_TRUE(pr.ok()) << to_string(pr);
+  EXPECT_NEAR(pr.dz_mm, 2.0, 1e-9);
+  EXPECT_NEAR(pr.dz_end_mm, 2.0, 1e-9);
+  EXPECT_NEAR(pr.theta_x_deg, 0.0, 1e-9);
+  EXPECT_NEAR(pr.theta_y_deg, 0.0, 1e-9);
+}
+
+TEST(ToolPredictor, PredictsATiltedPlaneWhereTheCommandWillExecute) {
+  // The plane z = x tan(5 deg); the tool, pointing down at z = 5, moves 10 mm along x every
+  // 0.1 s; the robot executes the commanded path exactly 0.3 s late. Readings (conventions.hpp):
+  // the pivot mid + R (0, 0, dz) on the plane, dz = 5 - x tan(a); the plate normal in the tool
+  // frame R^T (-sin a, 0, cos a) = Ry(a) (0, 0, -1): theta_y = a.
+  const double a = deg_to_rad(5.0), lag = 0.3, dt = 0.1;
+  const auto commanded_x = [&](double t) { return std::clamp(t / dt, 0.0, 1e9) * 10.0; };
+  ToolPredictor p(enabled(lag));
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  const int n = 12;
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * dt;
+    p.command_sent(static_cast<std::uint32_t>(k), translation(10.0, 0.0, 0.0), t);
+    p.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5), down, t);
+    const double x_exec = commanded_x(t + 0.01 - lag);
+    p.observe(5.0 - x_exec * std::tan(a), 0.0, rad_to_deg(a), t + 0.01);
+  }
+  const double x_end = 10.0 * n;
+  const ToolPrediction at_end = p.predict(Vec3::Zero());
+  ASSERT_TRUE(at_end.ok()) << to_string(at_end);
+  EXPECT_NEAR(at_end.dz_mm, 5.0 - x_end * std::tan(a), 1e-6);
+  EXPECT_NEAR(at_end.theta_y_deg, 5.0, 1e-6);
+  EXPECT_NEAR(at_end.theta_x_deg, 0.0, 1e-6);
+  // Ahead: from the newest contact (on the plane, made at x_e) along the plane to the end of the
+  // path, (mid_end - q) . (cos a, 0, sin a).
+  const double x_e = commanded_x(n * dt + 0.01 - lag);
+  EXPECT_NEAR(at_end.ahead_mm,
+              (x_end - x_e) * std::cos(a) + (5.0 - x_e * std::tan(a)) * std::sin(a), 1e-6);
+  const ToolPrediction after_step = p.predict(Vec3(10.0, 0, 0));
+  ASSERT_TRUE(after_step.ok());
+  EXPECT_NEAR(after_step.dz_mm, 5.0 - (x_end + 10.0) * std::tan(a), 1e-6);
+  EXPECT_NEAR(after_step.dz_end_mm, at_end.dz_mm, 1e-9);
+}
+
+TEST(ToolPredictor, RefusesHeightsNoSmoothSurfaceFits) {
+  // A level floor under normals that say so, but heights that jump 4 mm from one contact to
+  // the next: the fit's reason is the telemetry's.
+  ToolPredictor p(enabled(0.3));
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  for (int k = 1; k <= 12; ++k) {
+    const double t = 0.1 * k;
+    p.command_sent(static_cast<std::uint32_t>(k), translation(10.0, 0.0, 0.0), t);
+    p.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5), down, t);
+    p.observe(k % 2 == 0 ? 3.0 : 7.0, 0.0, 0.0, t + 0.01);
+  }
+  const ToolPrediction pr = p.predict(Vec3::Zero());
+  EXPECT_EQ(pr.status, PredictionStatus::fit_refused);
+  EXPECT_EQ(pr.fit, SurfaceFitStatus::poor_heights);
+  EXPECT_STREQ(to_string(pr), "poor_heights");
+  EXPECT_GT(pr.rms_residual_mm, 1.5);
+}
+
+}  // namespace
+}  // namespace contourd::control
