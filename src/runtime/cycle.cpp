@@ -32,7 +32,8 @@ Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& 
       test_signal_(cfg.test_signal),
       period_ns_(util::seconds_to_ns(cfg.cycle.period_s)),
       delay_ns_(util::seconds_to_ns(cfg.cycle.sync_delay_s)),
-      timeout_ns_(util::seconds_to_ns(cfg.sync.timeout_s)) {
+      timeout_ns_(util::seconds_to_ns(cfg.sync.timeout_s)),
+      robot_clock_(cfg.sync.source == config::SyncSource::robot) {
   inputs_.settings.write(ReloadableSettings{cfg.control, cfg.motion});
   inputs_.settings.read();  // consume the initial value: only later writes are "fresh"
 }
@@ -100,7 +101,7 @@ void Cycle::observe_status(const Trace& t) {
   predictor_.robot_target(
       st.frame.seq, control::Vec3(st.frame.x_mm, st.frame.y_mm, st.frame.z_mm),
       control::from_euler_zyx_deg(st.frame.ez_deg, st.frame.ey_deg, st.frame.ex_deg),
-      run_seconds(t, st.t_ns));
+      run_seconds(t, st.t_ns, 0));
 }
 
 void Cycle::log_link_changes() {
@@ -158,7 +159,7 @@ void Cycle::read_inputs(Trace& t) {
   t.t_read = util::monotonic_now_ns();
   if (t.sensors.fault == io::SensorFault::none) {
     const io::ToolReading& r = t.sensors.reading;
-    predictor_.observe(r.dz_mm, r.theta_x_deg, r.theta_y_deg, run_seconds(t, t.t_read));
+    predictor_.observe(r.dz_mm, r.theta_x_deg, r.theta_y_deg, run_seconds(t, t.t_read, delay_ns_));
   }
   const double deadzone = control_law_.motion().joystick_deadzone;
   t.neutral = control::apply_deadzone(t.joystick.jx, deadzone) == 0.0 &&
@@ -264,7 +265,7 @@ void Cycle::send(Trace& t) {
           dev_.link.stats().last_sent_seq,
           control::ChainStep{f.ddx_mm, f.ddy_mm, f.ddz_mm, f.dz_mm, f.dtheta_x_deg, f.dtheta_y_deg,
                              (f.flags & protocol::flag_motion) != 0},
-          run_seconds(t, t_send));
+          run_seconds(t, t_send, delay_ns_));
     }
   }
   t.overrun = t.t_sent - t.t_sync > period_ns_;

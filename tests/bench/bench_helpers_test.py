@@ -10,6 +10,8 @@ import unittest
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
+REPO = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+
 from bench_lib import (alloc_count, daemon_rig, goals, report_md, stats, sweep,  # noqa: E402
                        wake_trace, wakeup)
 
@@ -276,6 +278,31 @@ class GoalsTest(unittest.TestCase):
         self.assertIn("cyclictest's slowest 1 % (1 of 50 wake-ups, from 207 µs)",
                       rows[1]["reason"])
         self.assertEqual(rows[0]["reason"], "")
+
+class PredictionSideBySideTest(unittest.TestCase):
+    """The sweep's report sets each timing's paper's law and predictive mode side by side."""
+
+    def test_pairs_each_timing_with_its_predictive_run(self):
+        def preset(top, mean):
+            return {"highest_kept_mm_s": top, "daemon_config_base": "config/x.yaml",
+                    "speeds": [{"speed_mm_s": top, "result": "kept", "mean_speed_mm_s": mean}]}
+        p = {"status": "ok", "criterion": "kept", "wall_time": [], "presets": {
+            "paper": preset(125, 33.9), "fast": preset(250, 145.7), "egm": preset(250, 153.1),
+            "paper, prediction": preset(175, 101.2), "fast, prediction": preset(250, 228.3)}}
+        text = report_md._sweep(p)
+        self.assertIn("| paper | 125 mm/s (mean 33.9 mm/s) | 175 mm/s (mean 101.2 mm/s) |", text)
+        self.assertIn("| fast | 250 mm/s (mean 145.7 mm/s) | 250 mm/s (mean 228.3 mm/s) |", text)
+        self.assertNotIn("| egm |", text)  # no predictive run of it: no pair
+
+    def test_the_sweep_runs_both_modes_with_each_socket_timing(self):
+        names = [n for n, _, _ in sweep.SWEEPS]
+        for timing in ("paper", "fast"):
+            self.assertIn(timing, names)
+            self.assertIn(timing + ", prediction", names)
+        for _, _, config in sweep.SWEEPS:
+            if config is not None:
+                self.assertTrue(os.path.exists(os.path.join(REPO, "config", config)), config)
+
 
 class InterfacesTest(unittest.TestCase):
     """The socket and EGM interfaces side by side, from one run's sweep and sync-to-command."""

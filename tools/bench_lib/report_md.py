@@ -278,6 +278,20 @@ def _sweep(p):
         return head + _not_ok(p)
     text = head + (_not_ok(p) + "\n\n" if p["status"] != "ok" else "")
     text += f"Kept: {p['criterion']}.\n\n"
+    # "X" and "X, prediction": the same timing without and with the predictive mode.
+    pairs = [(off, off + ", prediction") for off in p["presets"]
+             if off + ", prediction" in p["presets"]]
+    if pairs:
+        def top(name):
+            s = p["presets"][name]
+            row = next((x for x in s["speeds"] if x["speed_mm_s"] == s["highest_kept_mm_s"]), {})
+            mean = row.get("mean_speed_mm_s")
+            return (f"{s['highest_kept_mm_s']} mm/s (mean {mean} mm/s)" if mean is not None
+                    else f"{s['highest_kept_mm_s']} mm/s")
+        text += "The predictive mode (issue 14) beside the paper's law, the same timing:\n\n"
+        text += _table(("timing", "highest set speed kept, paper's law",
+                        "highest set speed kept, prediction"),
+                       [(off, top(off), top(on)) for off, on in pairs]) + "\n\n"
     for preset, s in p["presets"].items():
         text += (f"**{preset}** (daemon configured from `{s['daemon_config_base']}`): highest "
                  f"set speed with contact and range kept: **{s['highest_kept_mm_s']} mm/s**\n\n")

@@ -11,6 +11,12 @@ from harness import results, scenario, yaml_text
 from . import cell_rig
 
 PRESETS = ("paper", "fast", "egm")
+# What the sweep runs: (name in the report, the cell's preset, the daemon's configuration, None
+# for the preset's own, cell_rig.daemon_base). The predictive mode (issue 14) beside the paper's
+# law, with each socket timing: the report pairs "X" with "X, prediction".
+SWEEPS = (("paper", "paper", None), ("fast", "fast", None), ("egm", "egm", None),
+          ("paper, prediction", "paper", "cell-contourd-predictive.yaml"),
+          ("fast, prediction", "fast", "cell-contourd-fast-predictive.yaml"))
 WALL_TIME_SCENARIO_S = 30
 # Scenario time allowed per traverse, in multiples of length / set speed: the motion priority
 # can hold the mean speed at a third of the set speed or less.
@@ -33,12 +39,20 @@ def _run_scenario(log, repo, build_dir, scenario_path, out_dir, timeout_s):
     return r, wall_s, summary
 
 
-def _daemon_config(repo, preset, speed):
-    base, _ = cell_rig.daemon_base(repo, preset)
-    v_max = yaml_text.scalar(open(base).read(), "motion.v_max_mm_s", base)
-    return cell_rig.daemon_config(repo, preset, {
+def _config_base(repo, preset, config):
+    """The daemon's configuration file for a sweep, and the overrides the preset puts on it."""
+    if config is None:
+        return cell_rig.daemon_base(repo, preset)
+    return os.path.join(repo, "config", config), {}
+
+
+def _daemon_config(repo, preset, config, speed):
+    base, overrides = _config_base(repo, preset, config)
+    text = open(base).read()
+    v_max = yaml_text.scalar(text, "motion.v_max_mm_s", base)
+    return yaml_text.override(text, dict(overrides, **{
         "motion.mode": "programmed", "motion.v_max_mm_s": max(float(v_max), speed),
-        "motion.programmed.speed_mm_s": speed})
+        "motion.programmed.speed_mm_s": speed}), base)
 
 
 def _dynamic_scenario(repo, preset, speed, config_path):
@@ -53,14 +67,14 @@ def _dynamic_scenario(repo, preset, speed, config_path):
                                      "duration_s": duration_s, "config": config_path}, path)
 
 
-def _prepare(log, build_dir, workdir, repo, preset, speed):
+def _prepare(log, build_dir, workdir, repo, name, preset, config, speed):
     """Writes the run's files; returns (scenario path, the daemon's objection or None)."""
-    d = os.path.join(workdir, f"{preset}-{speed}")
+    d = os.path.join(workdir, f"{name.replace(', ', '-')}-{speed}")
     os.makedirs(d, exist_ok=True)
     cfg = os.path.join(d, "contourd.yaml")
     scenario = os.path.join(d, "scenario.yaml")
     with open(cfg, "w") as f:
-        f.write(_daemon_config(repo, preset, speed))
+        f.write(_daemon_config(repo, preset, config, speed))
     with open(scenario, "w") as f:
         f.write(_dynamic_scenario(repo, preset, speed, cfg))
     check = log.run("speed_sweep", [os.path.join(build_dir, "bin", "contourd"), "--check-config",
@@ -149,13 +163,14 @@ def measure(log, repo, build_dir, workdir, quick):
     if missing:
         return {"status": "not_run",
                 "reason": "the virtual cell is not there yet: missing " + ", ".join(missing),
-                "planned": {"speeds_mm_s": speeds(quick), "presets": list(PRESETS),
+                "planned": {"speeds_mm_s": speeds(quick), "presets": [n for n, _, _ in SWEEPS],
                             "criterion": CRITERION}}
     presets = {}
-    for preset in PRESETS:
+    for name, preset, config in SWEEPS:
         rows, failures = [], 0
         for speed in speeds(quick):
-            scenario, objection = _prepare(log, build_dir, workdir, repo, preset, speed)
+            scenario, objection = _prepare(log, build_dir, workdir, repo, name, preset, config,
+                                           speed)
             if objection:
                 rows.append({"speed_mm_s": speed, "result": "not configurable",
                              "reason": objection})
@@ -167,9 +182,10 @@ def measure(log, repo, build_dir, workdir, quick):
                 failures = failures + 1 if row["result"] != "kept" else 0
                 rows.append(row)
         kept = [r["speed_mm_s"] for r in rows if r["result"] == "kept"]
-        presets[preset] = {"highest_kept_mm_s": max(kept) if kept else 0, "speeds": rows,
-                           "daemon_config_base": os.path.relpath(
-                               cell_rig.daemon_base(repo, preset)[0], repo)}
+        presets[name] = {"highest_kept_mm_s": max(kept) if kept else 0, "speeds": rows,
+                         "preset": preset,
+                         "daemon_config_base": os.path.relpath(
+                             _config_base(repo, preset, config)[0], repo)}
     wall = [_wall_time(log, repo, build_dir, workdir, p) for p in PRESETS[: 1 if quick else 2]]
     out = {"status": "ok", "criterion": CRITERION, "presets": presets, "wall_time": wall}
     # A run that could not be judged (run-scenario itself failed) fails the part; a run that

@@ -108,10 +108,14 @@ class Cycle {
   void send(Trace& t);
   void record(const Trace& t);
   void observe_status(const Trace& t);
-  /// An instant of this cycle on the run clock (the predictor's time base: the robot's clock
-  /// when it gives the sync, so that lockstep runs keep the robot's timing), seconds.
-  static double run_seconds(const Trace& t, util::Nanos t_ns) {
-    return static_cast<double>(t.run_time + (t_ns - t.t_sync)) * 1e-9;
+  /// An instant of this cycle on the run clock, seconds: the predictor's time base. On the
+  /// robot's clock (sync.source: robot) only the robot's time and the configured delay count:
+  /// the status is the sync, the reading and the command follow it by sync_delay_s, so that a
+  /// lockstep run stays the same on an idle and a loaded machine. Otherwise the sync's time
+  /// plus how long after it `t_ns` really was.
+  double run_seconds(const Trace& t, util::Nanos t_ns, util::Nanos robot_clock_offset_ns) const {
+    const util::Nanos offset = robot_clock_ ? robot_clock_offset_ns : t_ns - t.t_sync;
+    return static_cast<double>(t.run_time + offset) * 1e-9;
   }
   void log_link_changes();
   void report_datagrams(const io::LinkStats& ls);
@@ -144,6 +148,7 @@ class Cycle {
   bool reset_button_was_down_ = false;
   bool joystick_was_late_ = false;
   bool at_workspace_limit_ = false;
+  bool robot_clock_;  ///< sync.source: robot (run_seconds)
   std::uint64_t status_frames_seen_ = 0;
   control::Vec3 last_step_tool_mm_ = control::Vec3::Zero();  ///< tangential step last cycle
   double last_good_dz_mm_ =

@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""The predictive mode (issue 14) against the paper's law, rerun in lockstep against the virtual
+cell and asserted from the ground truth of summary.json. What it holds today (the README's
+control section gives the figures and the goals it does not reach yet):
+
+- the paper's object at a set 75 mm/s: contact, range and flatness kept at every physics step,
+  a mean speed of at least 60 mm/s (the paper's law: about a third of the set speed);
+- at a set 100 mm/s: kept too, and more than twice the paper's law's mean speed;
+- the fast preset (20 ms) at the 250 mm/s cap: kept, a mean of at least 0.9 x the set speed;
+- the two-wave object at 75 mm/s, where the paper's law leaves the range at the crests: in
+  contact, in range more of the time than the paper's law, and slowed well below the set speed
+  (the blind horizon it learns from its own errors);
+- the prediction really runs: the telemetry says `ok` in most cycles of a traverse;
+- determinism: the same predictive run twice, one on a loaded machine, gives the same truth.
+
+    predictive_experiments_test.py SOURCE_DIR BUILD_DIR
+"""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+
+from harness import paths, results, scenario as scenarios  # noqa: E402
+
+SOURCE, BUILD = sys.argv[1], sys.argv[2]
+WORK = tempfile.mkdtemp(prefix="contourd-predictive-")
+
+
+def run(scenario, out_name=None):
+    """tools/run-scenario on tools/scenarios/SCENARIO.yaml in lockstep: (summary, out dir)."""
+    out = os.path.join(WORK, out_name or scenario)
+    result = subprocess.run(scenarios.command(paths.scenario(scenario), out, BUILD, "lockstep"),
+                            capture_output=True, text=True, timeout=300)
+    if result.returncode != 0:
+        raise AssertionError(f"run-scenario {scenario} failed ({result.returncode}):\n"
+                             f"{result.stdout}\n{result.stderr}")
+    return results.read_summary(os.path.join(out, results.SUMMARY_JSON)), out
+
+
+def predicted_share(out):
+    """The share of running cycles whose command came from the prediction (`ok`)."""
+    with open(os.path.join(out, "run.csv"), newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["state"] == "running"]
+    return sum(r["prediction"] == "ok" for r in rows) / len(rows) if rows else 0.0
+
+
+class PredictiveDynamicTests(unittest.TestCase):
+    def check_kept(self, scenario):
+        s, out = run(scenario)
+        self.assertTrue(s["completed"], f"the traverse ended with {s['end']}: {s['end_text']}")
+        self.assertEqual(s["end"], "far_end")
+        self.assertEqual(s["contact_fraction"], 1.0, "the plate stays in contact")
+        self.assertEqual(s["within_range_fraction"], 1.0, "extension and angles stay in range")
+        self.assertEqual(s["flat_fraction"], 1.0,
+                         f"the plate stays within 2 deg of the surface normal "
+                         f"(max {s['max_plate_angle_deg']} deg)")
+        self.assertEqual(s["faults"], 0)
+        self.assertGreater(predicted_share(out), 0.8, "the prediction ran most of the traverse")
+        return s
+
+    def test_75_mm_s_holds_at_least_60_mm_s(self):
+        s = self.check_kept("dynamic-75-predictive")
+        self.assertGreaterEqual(s["mean_speed_mm_s"], 60.0)
+
+    def test_100_mm_s_more_than_doubles_the_papers_speed(self):
+        s = self.check_kept("dynamic-100-predictive")
+        paper, _ = run("dynamic-100-programmed", "dynamic-100-paper-beside-predictive")
+        self.assertGreater(s["mean_speed_mm_s"], 2.0 * paper["mean_speed_mm_s"])
+
+    def test_the_fast_preset_holds_nine_tenths_of_the_cap(self):
+        s = self.check_kept("dynamic-250-fast-predictive")
+        self.assertGreaterEqual(s["mean_speed_mm_s"], 0.9 * s["set_speed_mm_s"])
+
+    def test_the_two_wave_object_slows_and_stays_in_range_longer_than_the_papers_law(self):
+        s, _ = run("stress-wave250-75-predictive")
+        paper, _ = run("stress-wave250-75-programmed", "stress-wave250-75-paper")
+        self.assertTrue(s["completed"], f"the traverse ended with {s['end']}: {s['end_text']}")
+        self.assertEqual(s["contact_fraction"], 1.0)
+        self.assertGreater(s["within_range_fraction"], paper["within_range_fraction"])
+        self.assertLess(s["mean_speed_mm_s"], 0.5 * s["set_speed_mm_s"],
+                        "the blind horizon slows it on a surface it cannot predict far")
+
+
+class PredictiveDeterminism(unittest.TestCase):
+    def test_the_predictive_truth_does_not_depend_on_the_machines_load(self):
+        _, idle = run("dynamic-75-predictive", "dynamic-75-predictive-idle")
+        procs = [subprocess.Popen(["/usr/bin/python3", "-c", "while True: pass"])
+                 for _ in range(os.cpu_count() or 2)]
+        try:
+            _, busy = run("dynamic-75-predictive", "dynamic-75-predictive-busy")
+        finally:
+            for p in procs:
+                p.kill()
+                p.wait()
+        with open(os.path.join(idle, results.TRUTH_CSV), "rb") as a, \
+                open(os.path.join(busy, results.TRUTH_CSV), "rb") as b:
+            self.assertEqual(a.read(), b.read())
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0]], verbosity=2)
