@@ -31,6 +31,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 from harness import paths, results, scenario as scenarios, yaml_text  # noqa: E402
 from harness.errors import EXIT_INCOMPLETE  # noqa: E402
+from traverse_checks import assert_kept  # noqa: E402
 
 SOURCE, BUILD = sys.argv[1], sys.argv[2]
 WORK = tempfile.mkdtemp(prefix="contourd-experiments-")
@@ -88,15 +89,7 @@ def stroke_mm():
 class DynamicTests(unittest.TestCase):
     def check_kept(self, scenario):
         s, _ = run(scenario)
-        self.assertTrue(s["completed"], f"the traverse ended with {s['end']}: {s['end_text']}")
-        self.assertEqual(s["end"], "far_end")
-        # Every 1 ms physics step, not only the sampled ones (cell-result.json).
-        self.assertEqual(s["contact_fraction"], 1.0, "the plate stays in contact")
-        self.assertEqual(s["within_range_fraction"], 1.0, "extension and angles stay in range")
-        self.assertEqual(s["flat_fraction"], 1.0,
-                         f"the plate stays within 2 deg of the surface normal "
-                         f"(max {s['max_plate_angle_deg']} deg)")
-        self.assertEqual(s["faults"], 0)
+        assert_kept(self, s)
         return s
 
     def test_75_mm_s(self):

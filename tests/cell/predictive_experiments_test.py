@@ -26,6 +26,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
 from harness import paths, results, scenario as scenarios  # noqa: E402
+from traverse_checks import assert_kept  # noqa: E402
 
 SOURCE, BUILD = sys.argv[1], sys.argv[2]
 WORK = tempfile.mkdtemp(prefix="contourd-predictive-")
@@ -52,14 +53,7 @@ def predicted_share(out):
 class PredictiveDynamicTests(unittest.TestCase):
     def check_kept(self, scenario):
         s, out = run(scenario)
-        self.assertTrue(s["completed"], f"the traverse ended with {s['end']}: {s['end_text']}")
-        self.assertEqual(s["end"], "far_end")
-        self.assertEqual(s["contact_fraction"], 1.0, "the plate stays in contact")
-        self.assertEqual(s["within_range_fraction"], 1.0, "extension and angles stay in range")
-        self.assertEqual(s["flat_fraction"], 1.0,
-                         f"the plate stays within 2 deg of the surface normal "
-                         f"(max {s['max_plate_angle_deg']} deg)")
-        self.assertEqual(s["faults"], 0)
+        assert_kept(self, s)
         self.assertGreater(predicted_share(out), 0.8, "the prediction ran most of the traverse")
         return s
 
