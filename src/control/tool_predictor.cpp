@@ -66,30 +66,24 @@ void ToolPredictor::robot_target(std::uint32_t seq, const Vec3& tcp_mm, const Ma
     chain_.start(pose_from_tcp(tcp_mm, rot, 0.0), t_s);
     return;
   }
-  const Sent& newest = sent_[(sent_head_ + sent_memory - 1) % sent_memory];
-  if (newest.seq == seq) chain_.start(pose_from_tcp(tcp_mm, rot, newest.tool_dz_mm), t_s);
+  if (any_sent_ && seq == newest_seq_) chain_.start(pose_from_tcp(tcp_mm, rot, tool_dz_mm_), t_s);
 }
 
 void ToolPredictor::command_sent(std::uint32_t seq, const ChainStep& step, double t_s) {
   if (step.motion) tool_dz_mm_ = step.dz_mm;
-  sent_[sent_head_] = Sent{seq, tool_dz_mm_};
-  sent_head_ = (sent_head_ + 1) % sent_memory;
+  newest_seq_ = seq;
+  any_sent_ = true;
   chain_.sent(seq, step, t_s);
 }
 
 void ToolPredictor::observe(double dz_mm, double theta_x_deg, double theta_y_deg, double t_s) {
   if (!std::isfinite(dz_mm) || !std::isfinite(theta_x_deg) || !std::isfinite(theta_y_deg)) return;
   if (!chain_.started()) return;
-  const Mat3 plate = plate_orientation(theta_x_deg, theta_y_deg);
-  const auto reconstruct = [&](double lag_s) {
-    ChainPose executed;
-    chain_.at(t_s - lag_s, executed);
-    SurfaceSample s;
-    s.point_mm = executed.mid_mm + executed.rot * Vec3(0.0, 0.0, dz_mm);
-    s.normal = executed.rot * plate * Vec3(0.0, 0.0, -1.0);
-    return s;
-  };
-  const SurfaceSample s = reconstruct(params_.lag_s);
+  ChainPose executed;
+  chain_.at(t_s - params_.lag_s, executed);
+  SurfaceSample s;
+  s.point_mm = executed.mid_mm + executed.rot * Vec3(0.0, 0.0, dz_mm);
+  s.normal = executed.rot * plate_orientation(theta_x_deg, theta_y_deg) * Vec3(0.0, 0.0, -1.0);
   fit_.add(s);
   newest_ = s;
   have_sample_ = true;

@@ -24,7 +24,6 @@
 // closely). It cannot see an edge or a step before the tool has touched it, nor a curvature that
 // changes within the distance ahead. When it cannot predict it says why (status) and the law
 // falls back to the paper's. Pure computation, fixed size, no allocation.
-#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -87,17 +86,11 @@ class ToolPredictor {
   const PredictionParams& params() const { return params_; }
 
  private:
-  struct Sent {
-    std::uint32_t seq = 0;
-    double tool_dz_mm = 0.0;
-  };
-  static constexpr std::size_t sent_memory = 16;
-
   PredictionParams params_;
   CommandChain chain_;
   SurfaceFit fit_;
-  std::array<Sent, sent_memory> sent_{};  ///< tool extension per seq: to start from any status
-  std::size_t sent_head_ = 0;
+  std::uint32_t newest_seq_ = 0;  ///< of the newest command sent: a restart waits for its status
+  bool any_sent_ = false;
   double tool_dz_mm_ = 0.0;  ///< the extension in force after the newest command
   bool have_sample_ = false;
   SurfaceSample newest_;
