@@ -92,6 +92,7 @@ void Cycle::observe_robot(Trace& t) {
 
 // The predictor's view of the robot: each new status frame's target anchors the commanded path.
 void Cycle::observe_status(const Trace& t) {
+  if (!cfg_.prediction.enabled) return;  // the paper's law: nothing to follow
   const io::LinkStats& ls = dev_.link.stats();
   if (ls.status_frames == status_frames_seen_) return;
   status_frames_seen_ = ls.status_frames;
@@ -157,7 +158,7 @@ void Cycle::read_inputs(Trace& t) {
   t.joystick = dev_.joystick.read(t.t_sync + period_ns_);
   t.sensors = dev_.sensors.read();
   t.t_read = util::monotonic_now_ns();
-  if (t.sensors.fault == io::SensorFault::none) {
+  if (cfg_.prediction.enabled && t.sensors.fault == io::SensorFault::none) {
     const io::ToolReading& r = t.sensors.reading;
     predictor_.observe(r.dz_mm, r.theta_x_deg, r.theta_y_deg, run_seconds(t, t.t_read, delay_ns_));
   }
@@ -260,7 +261,7 @@ void Cycle::send(Trace& t) {
     const protocol::CommandFrame& f = t.frame;
     if ((f.flags & protocol::flag_stop) != 0) {
       predictor_.reset();  // the module stops and starts again from where the robot stands
-    } else {
+    } else if (cfg_.prediction.enabled) {
       predictor_.command_sent(
           dev_.link.stats().last_sent_seq,
           control::ChainStep{f.ddx_mm, f.ddy_mm, f.ddz_mm, f.dz_mm, f.dtheta_x_deg, f.dtheta_y_deg,
