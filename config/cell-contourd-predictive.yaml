@@ -18,7 +18,8 @@ control:
   # from the surface it fits ahead; the PIDs below are its fallback (and the paper's law).
   prediction:
     enabled: true
-    lag_s: 0.74              # the paper preset's lag from taking a command to executing it
+    lag_source: robot       # measured from the module's path frames (protocol v1.1) ...
+    servo_lag_s: 0.08       # ... plus the paper preset's servo time constant (cell-*.yaml)
     gain: 0.5
     window_mm: 80.0
     window_min_mm: 20.0

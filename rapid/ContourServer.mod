@@ -59,14 +59,15 @@ MODULE ContourServer
   CONST num CLOCK_REBASE_S := 1000;                ! s, status clock rebase period (keeps 1 ms)
   !
   ! ---------------------------------------------------------------------------------------------
-  ! Protocol v1 (rapid/PROTOCOL.md). tests/rapid checks every value here against
+  ! Protocol v1.1 (rapid/PROTOCOL.md). tests/rapid checks every value here against
   ! include/contourd/protocol/frames.hpp. Offsets are 0-based bytes as in PROTOCOL.md; a rawbytes
   ! index is 1-based, hence the "+ 1" in every UnpackRawBytes / PackRawBytes call. No \Network
-  ! switch anywhere: protocol v1 is little-endian, RAPID's default for \IntX and \Float4.
+  ! switch anywhere: protocol v1.1 is little-endian, RAPID's default for \IntX and \Float4.
   ! ---------------------------------------------------------------------------------------------
   CONST num FRAME_SIZE := 40;                      ! bytes, command and status frames
   CONST dnum COMMAND_MAGIC := 826496067;           ! 0x31435443, bytes "CTC1"
   CONST dnum STATUS_MAGIC := 827544643;            ! 0x31535443, bytes "CTS1"
+  CONST dnum PATH_MAGIC := 827348035;              ! 0x31505443, bytes "CTP1" (v1.1)
   ! Command frame offsets
   CONST num CMD_OFS_MAGIC := 0;
   CONST num CMD_OFS_SEQ := 4;
@@ -89,6 +90,17 @@ MODULE ContourServer
   CONST num STS_OFS_EX := 28;                      ! deg
   CONST num STS_OFS_FLAGS := 32;
   CONST num STS_OFS_CLOCK := 36;                   ! ms
+  ! Path frame offsets (v1.1): the status frame's layout, the planned pose in place of the target
+  CONST num PTH_OFS_MAGIC := 0;
+  CONST num PTH_OFS_SEQ := 4;
+  CONST num PTH_OFS_X := 8;                        ! mm, base frame
+  CONST num PTH_OFS_Y := 12;                       ! mm
+  CONST num PTH_OFS_Z := 16;                       ! mm
+  CONST num PTH_OFS_EZ := 20;                      ! deg, Euler ZYX
+  CONST num PTH_OFS_EY := 24;                      ! deg
+  CONST num PTH_OFS_EX := 28;                      ! deg
+  CONST num PTH_OFS_FLAGS := 32;
+  CONST num PTH_OFS_CLOCK := 36;                   ! ms
   ! Command flag bits
   CONST dnum FLAG_MOTION := 1;                     ! execute this step
   CONST dnum FLAG_STOP := 2;                       ! stop and clear the path
@@ -97,6 +109,7 @@ MODULE ContourServer
                                                    ! it runs after the moves already queued)
   CONST dnum STATUS_WATCHDOG := 2;                 ! a command timeout stopped motion
   CONST dnum STATUS_REJECTED := 4;                 ! the last command failed validation
+  CONST dnum PATH_FLAGS := 0;                      ! path frame: no flag bits defined
   ! Arithmetic on u32 fields (dnum holds every u32 exactly; num only up to 2^23)
   CONST dnum U32_MODULO := 4294967296;             ! 2^32: seq and clock wrap here
   CONST dnum F32_EXPONENT_UNIT := 8388608;         ! 2^23: lowest bit of a float's exponent field
@@ -120,6 +133,7 @@ MODULE ContourServer
   ! Frames
   VAR rawbytes cmd_raw;
   VAR rawbytes status_raw;
+  VAR rawbytes path_raw;
   ! The decoded command
   VAR dnum cmd_magic := 0;
   VAR dnum cmd_seq := 0;
@@ -155,6 +169,12 @@ MODULE ContourServer
   VAR num status_ez := 0;
   VAR num status_ey := 0;
   VAR num status_ex := 0;
+  ! Path frame fields (v1.1)
+  VAR robtarget planned;                           ! the path planner's TCP now (CRobT)
+  VAR dnum path_clock_ms := 0;
+  VAR num path_ez := 0;
+  VAR num path_ey := 0;
+  VAR num path_ex := 0;
   VAR clock robot_clock;
   VAR dnum clock_base_ms := 0;
 
@@ -529,8 +549,9 @@ MODULE ContourServer
     last_target := CRobT(\Tool:=contour_tool \WObj:=wobj0);
   ENDPROC
 
-  ! Step 4: sync pulse, then the status frame (seq of the last accepted command, the last
-  ! commanded target in wobj0, Euler ZYX, flags, robot clock in ms).
+  ! Step 4: sync pulse, then the path frame (v1.1: where the path planner is now) and the status
+  ! frame (seq of the last accepted command, the last commanded target in wobj0, Euler ZYX,
+  ! flags, robot clock in ms).
   PROC SyncAndReport(bool moving, bool rejected)
     status_seq := last_seq;
     status_flags := 0;
@@ -558,10 +579,12 @@ MODULE ContourServer
         WaitTime SYNC_PULSE_S + SYNC_GAP_S - ClkRead(sync_clock);
       ENDIF
     ENDIF
+    PackPath;
     ClkReset sync_clock;
     ClkStart sync_clock;
     sync_pulsed := TRUE;
     PulseDO \PLength:=SYNC_PULSE_S, sync_do;
+    SocketSend client_socket \RawData:=path_raw;
     SocketSend client_socket \RawData:=status_raw;
   ERROR
     IF ERRNO = ERR_SOCK_CLOSED THEN
@@ -570,6 +593,28 @@ MODULE ContourServer
       RETURN;
     ENDIF
     RAISE;
+  ENDPROC
+
+  ! The path frame (v1.1): the planner's TCP now, for the tool of the status's command, read just
+  ! before the status goes. The PC compares it with the targets it sent to measure the robot's lag
+  ! (the planner executes them some moves behind the program pointer).
+  PROC PackPath()
+    planned := CRobT(\Tool:=contour_tool \WObj:=wobj0);
+    path_ez := EulerZYX(\Z, planned.rot);
+    path_ey := EulerZYX(\Y, planned.rot);
+    path_ex := EulerZYX(\X, planned.rot);
+    path_clock_ms := ClockMs();
+    ClearRawBytes path_raw;
+    PackRawBytes PATH_MAGIC, path_raw, PTH_OFS_MAGIC + 1 \IntX:=UDINT;
+    PackRawBytes status_seq, path_raw, PTH_OFS_SEQ + 1 \IntX:=UDINT;
+    PackRawBytes planned.trans.x, path_raw, PTH_OFS_X + 1 \Float4;
+    PackRawBytes planned.trans.y, path_raw, PTH_OFS_Y + 1 \Float4;
+    PackRawBytes planned.trans.z, path_raw, PTH_OFS_Z + 1 \Float4;
+    PackRawBytes path_ez, path_raw, PTH_OFS_EZ + 1 \Float4;
+    PackRawBytes path_ey, path_raw, PTH_OFS_EY + 1 \Float4;
+    PackRawBytes path_ex, path_raw, PTH_OFS_EX + 1 \Float4;
+    PackRawBytes PATH_FLAGS, path_raw, PTH_OFS_FLAGS + 1 \IntX:=UDINT;
+    PackRawBytes path_clock_ms, path_raw, PTH_OFS_CLOCK + 1 \IntX:=UDINT;
   ENDPROC
 
   ! Robot clock in ms, wrapping at 2^32 like the status field. The clock is rebased every

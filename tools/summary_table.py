@@ -18,6 +18,7 @@ COLUMNS = [
     ("set mm/s", "set_speed_mm_s", "{:.0f}", True),
     ("mean mm/s", "mean_speed_mm_s", "{:.1f}", True),
     ("lag ms", "command_lag_ms", "{}", True),
+    ("own lag ms", "daemon_lag_ms", "{}", True),
     ("end", "end", "{}", True),
     ("contact", "contact_fraction", "{:.3f}", True),
     ("in range", "within_range_fraction", "{:.3f}", True),

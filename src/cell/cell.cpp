@@ -149,8 +149,16 @@ void Cell::take_egm_datagram(std::span<const std::byte> bytes) {
 }
 
 void Cell::transmit(std::span<const std::byte> bytes) {
+  // A path frame (protocol v1.1) goes out with the status frame the module sends right after it:
+  // one pending reply, as the daemon sees it.
+  if (bytes.size() >= 4 && protocol::frame_magic(bytes) == protocol::path_magic) {
+    held_path_.assign(bytes.begin(), bytes.end());
+    return;
+  }
   PendingStatus p;
-  p.bytes.assign(bytes.begin(), bytes.end());
+  p.bytes = std::move(held_path_);
+  held_path_.clear();
+  p.bytes.insert(p.bytes.end(), bytes.begin(), bytes.end());
   p.sample_step = step_ + read_steps_;
   if (const auto decoded = protocol::decode_status(bytes); decoded.frame) {
     p.status = *decoded.frame;
@@ -172,6 +180,7 @@ void Cell::transmit(std::span<const std::byte> bytes) {
 }
 
 void Cell::close_client() {
+  held_path_.clear();
   dropping_ = true;
   ++counters_.drops;
 }

@@ -205,6 +205,7 @@ class Cell final : private ProgramOutput {
   static constexpr std::size_t max_pending = 8;
   std::array<PendingStatus, max_pending> pending_{};
   std::size_t pending_count_ = 0;
+  std::vector<std::byte> held_path_;  ///< a path frame, until the status frame it precedes
   std::array<Outgoing, max_pending> outgoing_{};
   bool egm_unanswered_ = false;
   std::uint64_t egm_replies_ = 0;

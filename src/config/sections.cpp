@@ -36,6 +36,10 @@ constexpr std::array<Choice<AntiWindup>, 3> anti_windup_choices{{
     {"conditional_integration", AntiWindup::conditional_integration},
     {"back_calculation", AntiWindup::back_calculation},
 }};
+constexpr std::array<Choice<control::LagSource>, 2> lag_source_choices{{
+    {"robot", control::LagSource::robot},
+    {"configured", control::LagSource::configured},
+}};
 constexpr std::array<Choice<RobotInterface>, 2> robot_interface_choices{{
     {"socket", RobotInterface::socket},
     {"egm", RobotInterface::egm},
@@ -151,8 +155,12 @@ struct Setpoints {
 /// control.prediction (issue 14); returns the `enabled` field, for the checks across sections.
 Field read_prediction(MapReader& control, control::PredictionParams& p) {
   MapReader m = control.child("prediction", Need::optional);
-  const Field enabled = m.flag("enabled", p.enabled, Need::optional);
+  Field enabled = m.flag("enabled", p.enabled, Need::optional);
+  // lag_s counts only with lag_source configured, servo_lag_s only with robot (the documented
+  // file names both; config/contourd.yaml says which applies when).
+  m.choice("lag_source", p.lag_source, Need::optional, lag_source_choices);
   m.number("lag_s", p.lag_s, Need::optional, between(0.0, 5.0, "s"));
+  m.number("servo_lag_s", p.servo_lag_s, Need::optional, between(0.0, 1.0, "s"));
   m.number("gain", p.gain, Need::optional, above_up_to(0.0, 1.0));
   const Field window_min =
       m.number("window_min_mm", p.window_min_mm, Need::optional, between(5.0, 1000.0, "mm"));

@@ -7,6 +7,7 @@ add_library(contourd_control STATIC
   tool_pose.cpp
   surface_fit.cpp
   command_chain.cpp
+  lag_estimate.cpp
   tool_predictor.cpp
   blind_horizon.cpp)
 contourd_room_headers(contourd_control control)

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 
 namespace contourd::control {
 
@@ -14,6 +15,14 @@ ChainPose apply_step(const ChainPose& from, const ChainStep& step) {
   to.rot = from.rot * tool_rotation(step.dtheta_x_deg, step.dtheta_y_deg);
   to.mid_mm = tcp - to.rot * dz_axis;
   return to;
+}
+
+Eigen::Matrix<double, 6, 1> pose_offset_mm(const ChainPose& a, const ChainPose& b) {
+  const Eigen::AngleAxisd turn(a.rot.transpose() * b.rot);
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = b.mid_mm - a.mid_mm;
+  v.tail<3>() = turn_radius_mm * turn.angle() * turn.axis();
+  return v;
 }
 
 ChainPose pose_from_tcp(const Vec3& tcp_mm, const Mat3& rot, double tool_dz_mm) {
@@ -89,6 +98,75 @@ bool CommandChain::at(double t_s, ChainPose& out) const {
   }
   out = *before;  // after the newest send: the newest target
   return true;
+}
+
+double CommandChain::tool_dz_after(std::uint32_t seq) const {
+  for (std::size_t i = count_; i-- > 0;) {
+    if (entry(i).seq == seq) return entry(i).tool_dz_mm;
+  }
+  return start_tool_dz_mm_;
+}
+
+PathFix CommandChain::locate(const ChainPose& pose, double t_max_s, double min_step_mm,
+                             double max_miss_mm, double t_from_s, double slack_mm) const {
+  if (!started_) return PathFix{};
+  // Piece i runs from target i - 1 (the start for i = 0) to target i.
+  const auto from = [this](std::size_t i) -> const ChainPose& {
+    return i == 0 ? start_pose_ : entry(i - 1).pose;
+  };
+  const auto from_t = [this](std::size_t i) { return i == 0 ? start_t_s_ : entry(i - 1).t_s; };
+  const auto moving = [&](std::size_t i) {
+    return i < count_ && pose_offset_mm(from(i), entry(i).pose).norm() >= min_step_mm;
+  };
+  // The nearest point of piece i, if it counts: on a moving piece, within the miss, at a time in
+  // [t_from_s, t_max_s], not at an end where the path stands still.
+  const auto fix_on = [&](std::size_t i) {
+    PathFix fix;
+    if (!moving(i)) return fix;
+    const double t0 = from_t(i), t1 = entry(i).t_s;
+    // In the piece's start frame: the piece is the straight line from 0 to ab (small turns add
+    // as rotation vectors), the pose the point ap.
+    const Eigen::Matrix<double, 6, 1> ab = pose_offset_mm(from(i), entry(i).pose);
+    const Eigen::Matrix<double, 6, 1> ap = pose_offset_mm(from(i), pose);
+    const double length = ab.norm();
+    const double f = std::clamp(ap.dot(ab) / (length * length), 0.0, 1.0);
+    const double miss = (f * ab - ap).norm();
+    // Within a tenth of min_step_mm of an end counts as at it (the poses travel as floats).
+    const double near_mm = 0.1 * min_step_mm;
+    if (miss > max_miss_mm) return fix;
+    if (f * length <= near_mm && (i == 0 || !moving(i - 1))) return fix;  // not left the start?
+    if ((1.0 - f) * length <= near_mm && !moving(i + 1)) return fix;      // waiting at the end?
+    const double t = t0 + f * (t1 - t0);
+    if (t > t_max_s || t < t_from_s) return fix;
+    return PathFix{true, t, miss};
+  };
+  double best_miss = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < count_; ++i) {
+    const PathFix fix = fix_on(i);
+    if (fix.found) best_miss = std::min(best_miss, fix.miss_mm);
+  }
+  for (std::size_t i = 0; i < count_; ++i) {
+    const PathFix fix = fix_on(i);
+    if (fix.found && fix.miss_mm <= best_miss + slack_mm) return fix;
+  }
+  return PathFix{};
+}
+
+bool CommandChain::at_start(const ChainPose& pose, double min_step_mm, double near_mm,
+                            double& leaves_t_s) const {
+  if (!started_ || pose_offset_mm(start_pose_, pose).norm() > near_mm) return false;
+  const ChainPose* before = &start_pose_;
+  double t_before = start_t_s_;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const Entry& e = entry(i);
+    if (pose_offset_mm(*before, e.pose).norm() >= min_step_mm) {
+      leaves_t_s = t_before;
+      return true;
+    }
+    before = &e.pose;
+    t_before = e.t_s;
+  }
+  return false;
 }
 
 }  // namespace contourd::control

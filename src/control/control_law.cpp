@@ -191,7 +191,7 @@ double ControlLaw::predictive_step(const ControlInput& in, double speed_mm_s, do
                                  std::abs(m_y) / (free * motion_.theta_y_max_deg)});
   const double turn_per_mm = rad_to_deg(p.curvature_per_mm);
   const double allowed_mm = horizon_.update(ratio, p.ahead_mm, turn_per_mm, period_s_);
-  const double blind_mm = speed_mm_s * (pp.lag_s + period_s_);
+  const double blind_mm = speed_mm_s * (p.lag_s + period_s_);
   const double s_horizon = blind_mm > allowed_mm ? allowed_mm / blind_mm : 1.0;
   return s_predicted * s_horizon * s_measured;
 }

@@ -11,6 +11,13 @@ namespace {
 /// meaningless: the tool is not standing on the surface.
 constexpr double min_axis_cos = 0.5;
 
+/// Locating a path frame on the commanded path (CommandChain::locate): only on pieces that move at
+/// least this much (pose_offset_mm: 0.5 mm or 0.29 deg; slower, the time along them is too
+/// uncertain) ...
+constexpr double lag_min_step_mm = 0.5;
+/// ... and within this of them (the fly-by zone cuts corners by less; more is not our path).
+constexpr double lag_max_miss_mm = 5.0;
+
 SurfaceFitLimits fit_limits(const PredictionParams& p) {
   SurfaceFitLimits l;
   l.window_mm = p.window_mm;
@@ -33,6 +40,8 @@ const char* to_string(const ToolPrediction& p) {
       return "off";
     case PredictionStatus::no_robot_target:
       return "no_robot_target";
+    case PredictionStatus::lag_unmeasured:
+      return "lag_unmeasured";
     case PredictionStatus::history_short:
       return "history_short";
     case PredictionStatus::fit_refused:
@@ -49,6 +58,12 @@ ToolPredictor::ToolPredictor(const PredictionParams& params)
     : params_(params), fit_(fit_limits(params)) {}
 
 void ToolPredictor::reset() {
+  // The robot's look-ahead empties with its path (a stop, a new connection): its lag starts short
+  // and is measured again.
+  lag_.clear();
+  planner_t_s_ = -std::numeric_limits<double>::infinity();
+  have_planned_ = false;
+  planner_at_start_ = false;
   chain_.clear();
   fit_.clear();
   have_sample_ = false;
@@ -69,6 +84,40 @@ void ToolPredictor::robot_target(std::uint32_t seq, const Vec3& tcp_mm, const Ma
   if (any_sent_ && seq == newest_seq_) chain_.start(pose_from_tcp(tcp_mm, rot, tool_dz_mm_), t_s);
 }
 
+void ToolPredictor::robot_path(std::uint32_t seq, const Vec3& tcp_mm, const Mat3& rot, double t_s) {
+  if (!chain_.started()) return;
+  const ChainPose planned = pose_from_tcp(tcp_mm, rot, chain_.tool_dz_after(seq));
+  const bool moved = have_planned_ && pose_offset_mm(planned_, planned).norm() >= lag_min_step_mm;
+  planned_ = planned;
+  have_planned_ = true;
+  // Not yet found on the path since it started, and still at its start: the first move has not
+  // reached the planner, so the lag is at least the time since the path left the start. (Once
+  // found, a pose at the start is the path coming back there.)
+  double leaves_t_s = 0.0;
+  planner_at_start_ = !std::isfinite(planner_t_s_) &&
+                      chain_.at_start(planned, lag_min_step_mm, 0.1 * lag_min_step_mm, leaves_t_s);
+  if (planner_at_start_) {
+    lag_floor_s_ = std::max(0.0, t_s - leaves_t_s);
+    return;
+  }
+  // Only a moving planner says when it is where it is: standing (done, or waiting for a
+  // command), it could have arrived at any time.
+  if (!moved) return;
+  // It moves forward along the path: from where it was found last on.
+  const PathFix fix = chain_.locate(planned, t_s, lag_min_step_mm, lag_max_miss_mm, planner_t_s_);
+  if (!fix.found) return;
+  lag_.add(t_s - fix.t_s);
+  planner_t_s_ = fix.t_s;
+}
+
+double ToolPredictor::lag_s() const {
+  if (params_.lag_source == LagSource::configured) return params_.lag_s;
+  if (planner_at_start_) {
+    return std::max(lag_floor_s_, lag_.known() ? lag_.lag_s() : 0.0) + params_.servo_lag_s;
+  }
+  return lag_.known() ? lag_.lag_s() + params_.servo_lag_s : -1.0;
+}
+
 void ToolPredictor::command_sent(std::uint32_t seq, const ChainStep& step, double t_s) {
   if (step.motion) tool_dz_mm_ = step.dz_mm;
   newest_seq_ = seq;
@@ -78,9 +127,10 @@ void ToolPredictor::command_sent(std::uint32_t seq, const ChainStep& step, doubl
 
 void ToolPredictor::observe(double dz_mm, double theta_x_deg, double theta_y_deg, double t_s) {
   if (!std::isfinite(dz_mm) || !std::isfinite(theta_x_deg) || !std::isfinite(theta_y_deg)) return;
-  if (!chain_.started()) return;
+  const double lag = lag_s();
+  if (!chain_.started() || lag < 0.0) return;
   ChainPose executed;
-  chain_.at(t_s - params_.lag_s, executed);
+  chain_.at(t_s - lag, executed);
   SurfaceSample s;
   s.point_mm = executed.mid_mm + executed.rot * Vec3(0.0, 0.0, dz_mm);
   s.normal = executed.rot * plate_orientation(theta_x_deg, theta_y_deg) * Vec3(0.0, 0.0, -1.0);
@@ -94,6 +144,11 @@ ToolPrediction ToolPredictor::predict(const Vec3& step_tool_mm) const {
   if (!params_.enabled) return out;
   if (!chain_.started()) {
     out.status = PredictionStatus::no_robot_target;
+    return out;
+  }
+  out.lag_s = lag_s();
+  if (out.lag_s < 0.0) {
+    out.status = PredictionStatus::lag_unmeasured;
     return out;
   }
   if (!have_sample_) {

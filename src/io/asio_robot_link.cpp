@@ -200,6 +200,8 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
   std::uint64_t unconsumed = 0;  // status frames not yet reported by wait_status()
 
   StatusEvent latest{};
+  protocol::PathFrame pending_path{};  ///< the newest path frame, until its status frame
+  bool have_pending_path = false;
   LinkStats stats{};
   char error[192] = "";
 
@@ -242,6 +244,7 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     drained_by_wait = false;
     unconsumed = 0;
     latest = StatusEvent{};
+    have_pending_path = false;
     schedule_reconnect();
   }
 
@@ -282,6 +285,7 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     stats.commands_behind = 0;
     have_status = false;
     latest = StatusEvent{};
+    have_pending_path = false;
   }
 
   // A stalled peer: the socket has refused our bytes for longer than io_timeout_s.
@@ -336,7 +340,30 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     return ppoll(&fd, 1, &zero, nullptr) == 1 && (fd.revents & POLLOUT) != 0;
   }
 
+  // A path frame (v1.1) precedes each status frame: it waits for the status of its seq.
+  void handle_path() {
+    const protocol::PathDecode decoded = protocol::decode_path(assembly);
+    if (!decoded.frame) {
+      ++stats.protocol_errors;
+      if (decoded.error == protocol::DecodeError::unknown_flags) {
+        set_error("path frame with undefined flag bits 0x%08x (defined: 0x%x); connection closed",
+                  load_le_u32(assembly.data() + protocol::path_offset::flags),
+                  protocol::path_flags_mask);
+      } else {
+        set_error("path frame: %s; connection closed", protocol::to_string(decoded.error));
+      }
+      close_connection(false);
+      return;
+    }
+    pending_path = *decoded.frame;
+    have_pending_path = true;
+  }
+
   void handle_frame(Nanos arrived_ns) {
+    if (protocol::frame_magic(assembly) == protocol::path_magic) {
+      handle_path();
+      return;
+    }
     const protocol::StatusDecode decoded = protocol::decode_status(assembly);
     if (!decoded.frame) {
       ++stats.protocol_errors;
@@ -371,6 +398,11 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
     ++stats.status_frames;
     ++unconsumed;
     latest = StatusEvent{frame, arrived_ns};
+    if (have_pending_path && pending_path.seq == frame.seq) {
+      latest.path = pending_path;
+      latest.has_path = true;
+    }
+    have_pending_path = false;
   }
 
   void read_frames() {

@@ -1,5 +1,5 @@
-// Protocol v1 byte layout (rapid/PROTOCOL.md): little-endian fields assembled byte by byte, so the
-// result does not depend on the host's byte order; floats travel as their IEEE-754 bit pattern.
+// Protocol v1.1 byte layout (rapid/PROTOCOL.md): little-endian fields assembled byte by byte, so
+// the result does not depend on the host's byte order; floats travel as their IEEE-754 bit pattern.
 #include "contourd/protocol/frames.hpp"
 
 #include <bit>
@@ -38,16 +38,72 @@ bool all_finite(std::initializer_list<float> values) {
   return true;
 }
 
+// The status and the path frame share one layout (a pose and a seq, flags and a clock): their
+// codec is one, with each frame's magic, offsets and defined flags.
+struct PoseLayout {
+  std::uint32_t magic;
+  std::size_t seq, x, y, z, ez, ey, ex, flags, clock_ms;
+  std::uint32_t flags_mask;
+};
+
+namespace so = status_offset;
+namespace po = path_offset;
+constexpr PoseLayout status_layout{status_magic,     so::seq, so::x,  so::y,     so::z,
+                                   so::ez,           so::ey,  so::ex, so::flags, so::clock_ms,
+                                   status_flags_mask};
+constexpr PoseLayout path_layout{path_magic, po::seq,      po::x,          po::y,
+                                 po::z,      po::ez,       po::ey,         po::ex,
+                                 po::flags,  po::clock_ms, path_flags_mask};
+
+template <class F>
+Frame encode_pose(const F& p, const PoseLayout& l) {
+  Frame f{};
+  put_u32(f, 0, l.magic);
+  put_u32(f, l.seq, p.seq);
+  put_f32(f, l.x, p.x_mm);
+  put_f32(f, l.y, p.y_mm);
+  put_f32(f, l.z, p.z_mm);
+  put_f32(f, l.ez, p.ez_deg);
+  put_f32(f, l.ey, p.ey_deg);
+  put_f32(f, l.ex, p.ex_deg);
+  put_u32(f, l.flags, p.flags);
+  put_u32(f, l.clock_ms, p.clock_ms);
+  return f;
+}
+
+// Checks run in a fixed order (size, magic, flags, floats); the first failure is reported.
+template <class F, class Decode>
+Decode decode_pose(std::span<const std::byte> bytes, const PoseLayout& l) {
+  if (bytes.size() != frame_size) return {std::nullopt, DecodeError::wrong_size};
+  if (get_u32(bytes, 0) != l.magic) return {std::nullopt, DecodeError::wrong_magic};
+  F p;
+  p.seq = get_u32(bytes, l.seq);
+  p.x_mm = get_f32(bytes, l.x);
+  p.y_mm = get_f32(bytes, l.y);
+  p.z_mm = get_f32(bytes, l.z);
+  p.ez_deg = get_f32(bytes, l.ez);
+  p.ey_deg = get_f32(bytes, l.ey);
+  p.ex_deg = get_f32(bytes, l.ex);
+  p.flags = get_u32(bytes, l.flags);
+  p.clock_ms = get_u32(bytes, l.clock_ms);
+  if ((p.flags & ~l.flags_mask) != 0) return {std::nullopt, DecodeError::unknown_flags};
+  if (!all_finite({p.x_mm, p.y_mm, p.z_mm, p.ez_deg, p.ey_deg, p.ex_deg})) {
+    return {std::nullopt, DecodeError::non_finite};
+  }
+  return {p, {}};
+}
+
 }  // namespace
 
 const char* to_string(DecodeError e) {
   switch (e) {
     case DecodeError::wrong_size:
-      return "wrong frame size (protocol v1 frames are exactly 40 bytes)";
+      return "wrong frame size (protocol v1.1 frames are exactly 40 bytes)";
     case DecodeError::wrong_magic:
-      return "wrong magic (expected 'CTC1' for a command frame, 'CTS1' for a status frame)";
+      return "wrong magic (expected 'CTC1' for a command frame, 'CTS1' for a status frame, "
+             "'CTP1' for a path frame)";
     case DecodeError::unknown_flags:
-      return "undefined flag bits set (only the bits defined by protocol v1 may be 1)";
+      return "undefined flag bits set (only the bits defined by protocol v1.1 may be 1)";
     case DecodeError::non_finite:
       return "non-finite float field (NaN or infinity)";
   }
@@ -69,20 +125,11 @@ Frame encode(const CommandFrame& c) {
   return f;
 }
 
-Frame encode(const StatusFrame& s) {
-  Frame f{};
-  put_u32(f, status_offset::magic, status_magic);
-  put_u32(f, status_offset::seq, s.seq);
-  put_f32(f, status_offset::x, s.x_mm);
-  put_f32(f, status_offset::y, s.y_mm);
-  put_f32(f, status_offset::z, s.z_mm);
-  put_f32(f, status_offset::ez, s.ez_deg);
-  put_f32(f, status_offset::ey, s.ey_deg);
-  put_f32(f, status_offset::ex, s.ex_deg);
-  put_u32(f, status_offset::flags, s.flags);
-  put_u32(f, status_offset::clock_ms, s.clock_ms);
-  return f;
-}
+Frame encode(const StatusFrame& s) { return encode_pose(s, status_layout); }
+
+Frame encode(const PathFrame& p) { return encode_pose(p, path_layout); }
+
+std::uint32_t frame_magic(std::span<const std::byte> bytes) { return get_u32(bytes, 0); }
 
 // Checks run in a fixed order (size, magic, flags, floats); the first failure is reported.
 CommandDecode decode_command(std::span<const std::byte> bytes) {
@@ -109,25 +156,11 @@ CommandDecode decode_command(std::span<const std::byte> bytes) {
 }
 
 StatusDecode decode_status(std::span<const std::byte> bytes) {
-  if (bytes.size() != frame_size) return {std::nullopt, DecodeError::wrong_size};
-  if (get_u32(bytes, status_offset::magic) != status_magic) {
-    return {std::nullopt, DecodeError::wrong_magic};
-  }
-  StatusFrame s;
-  s.seq = get_u32(bytes, status_offset::seq);
-  s.x_mm = get_f32(bytes, status_offset::x);
-  s.y_mm = get_f32(bytes, status_offset::y);
-  s.z_mm = get_f32(bytes, status_offset::z);
-  s.ez_deg = get_f32(bytes, status_offset::ez);
-  s.ey_deg = get_f32(bytes, status_offset::ey);
-  s.ex_deg = get_f32(bytes, status_offset::ex);
-  s.flags = get_u32(bytes, status_offset::flags);
-  s.clock_ms = get_u32(bytes, status_offset::clock_ms);
-  if ((s.flags & ~status_flags_mask) != 0) return {std::nullopt, DecodeError::unknown_flags};
-  if (!all_finite({s.x_mm, s.y_mm, s.z_mm, s.ez_deg, s.ey_deg, s.ex_deg})) {
-    return {std::nullopt, DecodeError::non_finite};
-  }
-  return {s, {}};
+  return decode_pose<StatusFrame, StatusDecode>(bytes, status_layout);
+}
+
+PathDecode decode_path(std::span<const std::byte> bytes) {
+  return decode_pose<PathFrame, PathDecode>(bytes, path_layout);
 }
 
 }  // namespace contourd::protocol

@@ -99,10 +99,17 @@ void Cycle::observe_status(const Trace& t) {
   const io::StatusEvent& st = dev_.link.latest_status();
   // A watchdog stop re-anchors the module's path where the robot stands (CRobT): start over.
   if ((st.frame.flags & protocol::status_watchdog) != 0) predictor_.reset();
+  const double t_s = run_seconds(t, st.t_ns, 0);
   predictor_.robot_target(
       st.frame.seq, control::Vec3(st.frame.x_mm, st.frame.y_mm, st.frame.z_mm),
-      control::from_euler_zyx_deg(st.frame.ez_deg, st.frame.ey_deg, st.frame.ex_deg),
-      run_seconds(t, st.t_ns, 0));
+      control::from_euler_zyx_deg(st.frame.ez_deg, st.frame.ey_deg, st.frame.ex_deg), t_s);
+  // Protocol v1.1: where the planner was as the status went out (read just before it was sent,
+  // so the status's arrival times it too): one measurement of the robot's lag.
+  if (st.has_path) {
+    predictor_.robot_path(
+        st.path.seq, control::Vec3(st.path.x_mm, st.path.y_mm, st.path.z_mm),
+        control::from_euler_zyx_deg(st.path.ez_deg, st.path.ey_deg, st.path.ex_deg), t_s);
+  }
 }
 
 void Cycle::log_link_changes() {
@@ -205,7 +212,8 @@ void Cycle::decide(Trace& t) {
   t.decision = machine_.step(obs);
   if (t.decision.reset_controllers) {
     control_law_.reset();
-    predictor_.reset();
+    // Not the predictor: it follows the robot's path and the surface, which only a STOP, a
+    // watchdog stop or a new connection start over (each resets it where it is seen).
     test_signal_.restart(t.run_time);
   }
   if (t.decision.entered_fault) {
@@ -321,6 +329,7 @@ void Cycle::record(const Trace& t) {
   rec.pred_theta_x_deg = t.prediction.theta_x_deg;
   rec.pred_theta_y_deg = t.prediction.theta_y_deg;
   rec.ahead_mm = t.prediction.ahead_mm;
+  rec.lag_ms = cfg_.prediction.enabled ? std::max(-1.0, predictor_.lag_s() * 1000.0) : -1.0;
   telemetry_.push(rec);
 }
 

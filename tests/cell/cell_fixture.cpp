@@ -122,23 +122,34 @@ void TestClient::send_raw(const protocol::Frame& f) {
 }
 
 std::optional<protocol::StatusFrame> TestClient::receive(double timeout_s) {
-  protocol::Frame f;
-  std::size_t got = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (got < f.size()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                          deadline - std::chrono::steady_clock::now())
-                          .count();
-    if (left <= 0) return std::nullopt;
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
-    const ssize_t n = ::recv(fd_, f.data() + got, f.size() - got, 0);
-    if (n <= 0) return std::nullopt;
-    got += static_cast<std::size_t>(n);
+  std::optional<protocol::PathFrame> path;
+  for (;;) {
+    protocol::Frame f;
+    std::size_t got = 0;
+    while (got < f.size()) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            deadline - std::chrono::steady_clock::now())
+                            .count();
+      if (left <= 0) return std::nullopt;
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
+      const ssize_t n = ::recv(fd_, f.data() + got, f.size() - got, 0);
+      if (n <= 0) return std::nullopt;
+      got += static_cast<std::size_t>(n);
+    }
+    if (protocol::frame_magic(f) == protocol::path_magic) {
+      const auto d = protocol::decode_path(f);
+      if (!d.frame) throw std::runtime_error("the cell sent an invalid path frame");
+      if (path) throw std::runtime_error("the cell sent two path frames without a status between");
+      path = d.frame;
+      continue;
+    }
+    const auto d = protocol::decode_status(f);
+    if (!d.frame) throw std::runtime_error("the cell sent an invalid status frame");
+    last_path_ = path;
+    return d.frame;
   }
-  const auto d = protocol::decode_status(f);
-  if (!d.frame) throw std::runtime_error("the cell sent an invalid status frame");
-  return d.frame;
 }
 
 TestEgmPc::TestEgmPc() {

@@ -49,7 +49,7 @@ protocol::CommandFrame motion_frame(std::uint32_t seq, double move_time_s, doubl
                                     double ddy = 0, double ddz = 0, double dz = 0,
                                     double dtheta_x = 0, double dtheta_y = 0);
 
-/// Protocol v1 client (the daemon's side) over a real loopback socket.
+/// Protocol v1.1 client (the daemon's side) over a real loopback socket.
 class TestClient {
  public:
   /// Connects to 127.0.0.1:`port`, from `from_address` (a loopback address) when given.
@@ -60,11 +60,15 @@ class TestClient {
   void send(const protocol::CommandFrame& c);
   void send_raw(const protocol::Frame& f);
   /// The next status frame, or nullopt when none arrives within `timeout_s` (or the robot closed).
+  /// The path frame before it (protocol v1.1) is kept: last_path().
   std::optional<protocol::StatusFrame> receive(double timeout_s = 10.0);
+  /// The path frame that came right before the last status frame received (nullopt: none did).
+  const std::optional<protocol::PathFrame>& last_path() const { return last_path_; }
   void close();
 
  private:
   int fd_ = -1;
+  std::optional<protocol::PathFrame> last_path_;
 };
 
 /// The PC's side of EGM over a real UDP socket on 127.0.0.1 (libprotobuf): takes the cell's

@@ -11,6 +11,11 @@ control section gives the figures and the goals it does not reach yet):
   contact, in range more of the time than the paper's law, and slowed well below the set speed
   (the blind horizon it learns from its own errors);
 - the prediction really runs: the telemetry says `ok` in most cycles of a traverse;
+- its lag is the robot's, measured from the RAPID module's path frames (protocol v1.1), and
+  agrees with the lag the cell's truth shows (within 5 %, at least 15 ms), on the paper's and
+  the fast timing;
+- the static step of dz with prediction: below 5 % overshoot and 1 % secondary overshoot (the
+  paper's static test criterion);
 - determinism: the same predictive run twice, one on a loaded machine, gives the same truth.
 
     predictive_experiments_test.py SOURCE_DIR BUILD_DIR
@@ -57,9 +62,17 @@ class PredictiveDynamicTests(unittest.TestCase):
         self.assertGreater(predicted_share(out), 0.8, "the prediction ran most of the traverse")
         return s
 
+    def check_lag(self, s):
+        """The daemon's lag (median of its telemetry) against the truth's, within 5 % (15 ms)."""
+        self.assertIsNotNone(s["daemon_lag_ms"], "the lag was measured")
+        tolerance = max(15.0, 0.05 * s["command_lag_ms"])
+        self.assertLessEqual(abs(s["daemon_lag_ms"] - s["command_lag_ms"]), tolerance,
+                             f"own lag {s['daemon_lag_ms']} ms, truth {s['command_lag_ms']} ms")
+
     def test_75_mm_s_holds_at_least_60_mm_s(self):
         s = self.check_kept("dynamic-75-predictive")
         self.assertGreaterEqual(s["mean_speed_mm_s"], 60.0)
+        self.check_lag(s)
 
     def test_100_mm_s_more_than_doubles_the_papers_speed(self):
         s = self.check_kept("dynamic-100-predictive")
@@ -69,6 +82,15 @@ class PredictiveDynamicTests(unittest.TestCase):
     def test_the_fast_preset_holds_nine_tenths_of_the_cap(self):
         s = self.check_kept("dynamic-250-fast-predictive")
         self.assertGreaterEqual(s["mean_speed_mm_s"], 0.9 * s["set_speed_mm_s"])
+        self.check_lag(s)
+
+    def test_the_configurations_measure_the_lag_from_the_robot(self):
+        for name in ("cell-contourd-predictive.yaml", "cell-contourd-fast-predictive.yaml",
+                     "cell-step-dz-predictive.yaml"):
+            with open(os.path.join(SOURCE, "config", name)) as f:
+                text = f.read()
+            self.assertIn("lag_source: robot", text, name)
+            self.assertNotIn("lag_s:", text.replace("servo_lag_s:", ""), name)
 
     def test_the_two_wave_object_slows_and_stays_in_range_longer_than_the_papers_law(self):
         s, _ = run("stress-wave250-75-predictive")
@@ -78,6 +100,15 @@ class PredictiveDynamicTests(unittest.TestCase):
         self.assertGreater(s["within_range_fraction"], paper["within_range_fraction"])
         self.assertLess(s["mean_speed_mm_s"], 0.5 * s["set_speed_mm_s"],
                         "the blind horizon slows it on a surface it cannot predict far")
+
+
+class PredictiveStepTests(unittest.TestCase):
+    def test_the_dz_step_with_prediction_meets_the_static_criterion(self):
+        s, out = run("step-dz-predictive")
+        self.assertEqual(s["steps"], 4)
+        self.assertLess(s["overshoot_pct"], 5.0)
+        self.assertLess(s["secondary_overshoot_pct"], 1.0)
+        self.assertGreater(predicted_share(out), 0.5, "the prediction ran")
 
 
 class PredictiveDeterminism(unittest.TestCase):

@@ -170,7 +170,7 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
   };
   EXPECT_EQ(paths, expected);
   EXPECT_EQ(bad.errors[8].str(),
-            "t.yaml:69:5: motion.traded.zz: unknown key; allowed keys: take_over_below, "
+            "t.yaml:71:5: motion.traded.zz: unknown key; allowed keys: take_over_below, "
             "hand_back_above");
 }
 
@@ -340,6 +340,20 @@ TEST(ConfigLoaderErrors, CrossFieldPrediction) {
   EXPECT_EQ(errors_of(egm),
             "t.yaml:7:25: control.prediction.enabled: true needs robot.interface: socket (the "
             "predictor follows the RAPID module's commanded targets; with egm set it to false)");
+}
+
+TEST(ConfigLoaderErrors, PredictionLagSourceIsOneOfTwo) {
+  const std::string bad = minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
+                                       "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"
+                                       "  prediction: {lag_source: echo}\n");
+  const std::string e = errors_of(bad);
+  EXPECT_EQ(e.rfind("t.yaml:7:28: control.prediction.lag_source: ", 0), 0u) << e;
+  EXPECT_NE(e.find("robot, configured"), std::string::npos) << e;
+  const std::string servo = minimal_with(
+      "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
+      "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n  prediction: {servo_lag_s: 2}\n");
+  EXPECT_EQ(errors_of(servo).rfind("t.yaml:7:29: control.prediction.servo_lag_s: 2 ", 0), 0u)
+      << errors_of(servo);
 }
 
 TEST(ConfigLoaderErrors, FileTextInMessagesIsEscapedAndCutWhole) {

@@ -112,8 +112,8 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  // 11 sections, 2 subsections (control.prediction, robot.egm) and 123 keys
-  EXPECT_EQ(all.size(), 136u);
+  // 11 sections, 2 subsections (control.prediction, robot.egm) and 125 keys
+  EXPECT_EQ(all.size(), 138u);
 }
 
 TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
@@ -164,7 +164,9 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_DOUBLE_EQ(ty.tracking_time_s, 3.0);
   const control::PredictionParams& pr = c.prediction;
   EXPECT_FALSE(pr.enabled);  // with robot.interface egm it must be (the next test sets it)
+  EXPECT_EQ(pr.lag_source, control::LagSource::configured);
   EXPECT_DOUBLE_EQ(pr.lag_s, 0.6);
+  EXPECT_DOUBLE_EQ(pr.servo_lag_s, 0.05);
   EXPECT_DOUBLE_EQ(pr.gain, 0.4);
   EXPECT_DOUBLE_EQ(pr.window_mm, 90.0);
   EXPECT_DOUBLE_EQ(pr.window_min_mm, 25.0);

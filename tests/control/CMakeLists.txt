@@ -8,6 +8,7 @@ contourd_test(control_test
   tool_pose_test.cpp
   surface_fit_test.cpp
   command_chain_test.cpp
+  lag_estimate_test.cpp
   tool_predictor_test.cpp
   blind_horizon_test.cpp
   LIBS contourd_control)

@@ -201,6 +201,7 @@ ControlInput predicted(ControlInput in, double dz, double tx, double ty, double 
   in.prediction.theta_x_end_deg = tx_end;
   in.prediction.theta_y_end_deg = ty_end;
   in.prediction.ahead_mm = ahead_mm;
+  in.prediction.lag_s = 0.75;  // the lag the predictor used
   return in;
 }
 

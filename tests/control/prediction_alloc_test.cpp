@@ -45,7 +45,7 @@ TEST(SurfaceFitAlloc, NoHeapCallInAThousandSamplesAndPredictions) {
 TEST(ToolPredictorAlloc, NoHeapCallInAThousandCyclesOfThePredictiveLaw) {
   PredictionParams params;
   params.enabled = true;
-  params.lag_s = 0.3;
+  params.lag_source = LagSource::robot;  // measured from the path frames below
   AxisGains gains;
   for (PidParams* k : {&gains.dz, &gains.theta_x, &gains.theta_y}) {
     k->P = 0.1;
@@ -78,11 +78,16 @@ TEST(ToolPredictorAlloc, NoHeapCallInAThousandCyclesOfThePredictiveLaw) {
                                      out.dtheta_y_deg, true},
                            t);
     predictor.robot_target(seq, predictor.chain().end().mid_mm, predictor.chain().end().rot, t);
+    // The path frame: the planner 0.3 s behind, its TCP that of the newest tool (dz 5 mm).
+    ChainPose planned;
+    predictor.chain().at(t - 0.3, planned);
+    predictor.robot_path(seq, planned.mid_mm + planned.rot * Vec3(0, 0, 5.0), planned.rot, t);
   }
   counting = false;
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(frees, 0u);
-  EXPECT_GT(predicted, 900);  // the predictive law is what ran
+  EXPECT_GT(predicted, 900);                  // the predictive law is what ran
+  EXPECT_NEAR(predictor.lag_s(), 0.3, 1e-6);  // measured
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,6 +17,7 @@ const Mat3 down = rot_x(deg_to_rad(180.0));  // tool z = base -z, tool x = base 
 PredictionParams enabled(double lag_s) {
   PredictionParams p;
   p.enabled = true;
+  p.lag_source = LagSource::configured;
   p.lag_s = lag_s;
   return p;
 }
@@ -113,6 +116,61 @@ TEST(ToolPredictor, RefusesHeightsNoSmoothSurfaceFits) {
   EXPECT_EQ(pr.fit, SurfaceFitStatus::poor_heights);
   EXPECT_STREQ(to_string(pr), "poor_heights");
   EXPECT_GT(pr.rms_residual_mm, 1.5);
+}
+
+TEST(ToolPredictor, MeasuresTheLagFromThePathFramesAndAddsTheServos) {
+  // The tilted-plane run above with lag_source robot: the planner reports, with every status,
+  // where the commanded path was 0.25 s before (its TCP with the newest tool, dz 2 mm); the
+  // servos add 0.05 s. While the planner is still at the start, the lag is at least the time
+  // since the path left it; once it is on the path, 0.25 + 0.05 s, and the prediction is the
+  // configured-lag one's, exactly.
+  PredictionParams params;
+  params.enabled = true;
+  params.lag_source = LagSource::robot;
+  params.servo_lag_s = 0.05;
+  const double a = deg_to_rad(5.0), planner_lag = 0.25, dt = 0.1;
+  const auto commanded_x = [&](double t) { return std::clamp(t / dt, 0.0, 1e9) * 10.0; };
+  ToolPredictor p(params);
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  EXPECT_LT(p.lag_s(), 0.0);
+  std::vector<double> lags;
+  const int n = 12;
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * dt;
+    p.command_sent(static_cast<std::uint32_t>(k), ChainStep{10.0, 0, 0, 2.0, 0, 0, true}, t);
+    // The status: the target after command k, its TCP 2 mm beyond the mid point (tool down).
+    p.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5 - 2.0), down, t);
+    p.robot_path(static_cast<std::uint32_t>(k), Vec3(commanded_x(t - planner_lag), 0, 5 - 2.0),
+                 down, t);
+    const double x_exec = commanded_x(t + 0.01 - 0.3);
+    p.observe(5.0 - x_exec * std::tan(a), 0.0, rad_to_deg(a), t + 0.01);
+    lags.push_back(p.lag_s());
+  }
+  // k = 1, 2: the planner at the start, which the path left at t = 0: at least 0.1 and 0.2 s.
+  EXPECT_NEAR(lags[0], 0.1 + 0.05, 1e-12);
+  EXPECT_NEAR(lags[1], 0.2 + 0.05, 1e-12);
+  for (int k = 3; k <= n; ++k) EXPECT_NEAR(lags[k - 1], 0.3, 1e-9) << "k " << k;
+  EXPECT_EQ(p.lag_estimate().count(), LagEstimate::window);
+  EXPECT_NEAR(p.lag_s(), 0.3, 1e-12);
+  const ToolPrediction at_end = p.predict(Vec3::Zero());
+  ASSERT_TRUE(at_end.ok()) << to_string(at_end);
+  EXPECT_NEAR(at_end.lag_s, 0.3, 1e-12);
+  EXPECT_NEAR(at_end.dz_mm, 5.0 - 10.0 * n * std::tan(a), 1e-6);
+  EXPECT_NEAR(at_end.theta_y_deg, 5.0, 1e-6);
+  // A reset (a stop, a reconnect) empties the robot's look-ahead: the lag is measured again.
+  p.reset();
+  EXPECT_LT(p.lag_s(), 0.0);
+}
+
+TEST(ToolPredictor, SaysLagUnmeasuredWithoutPathFrames) {
+  PredictionParams params;
+  params.enabled = true;  // lag_source robot, the default
+  ToolPredictor p(params);
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  p.observe(5.0, 0.0, 0.0, 0.1);
+  const ToolPrediction pr = p.predict(Vec3::Zero());
+  EXPECT_EQ(pr.status, PredictionStatus::lag_unmeasured);
+  EXPECT_STREQ(to_string(pr), "lag_unmeasured");
 }
 
 }  // namespace

@@ -72,6 +72,8 @@ def expected(frame, name, text):
     "−2.25 mm", "0.75°", "MOTION", "0.15 s (binary32 0x3E19999A = 0.150000006)"."""
     text = text.split("(", 1)[0].strip()
     if name == "flags":
+        if text == "none":
+            return 0, None
         value = 0
         for flag in text.split("|"):
             value |= frame.flags[flag.strip()]
@@ -96,7 +98,8 @@ def vectors():
     for heading in re.findall(r"^### (.+)$", doc["Test vectors"], re.M):
         name, title = heading.split(":", 1)
         kind = title.split()[0].strip(",")  # "command, MOTION step, seq 1", "status before ..."
-        frame = {"command": protocol.COMMAND, "status": protocol.STATUS}[kind]
+        frame = {"command": protocol.COMMAND, "status": protocol.STATUS,
+                 "path": protocol.PATH}[kind]
         out.append((name, heading, frame, hex_block(doc[heading]), doc[heading]))
     return out
 
@@ -111,6 +114,12 @@ class LayoutTest(unittest.TestCase):
         self.assertEqual(set(protocol.COMMAND.flags), {"MOTION", "STOP"})
         self.assertEqual(set(protocol.STATUS.flags), {"MOVING", "WATCHDOG", "REJECTED"})
         self.assertNotEqual(protocol.COMMAND.magic, protocol.STATUS.magic)
+        # The path frame (v1.1) has the status frame's layout and no flag bits.
+        self.assertEqual(protocol.PATH.size, protocol.FRAME_SIZE)
+        self.assertEqual({n: (f.offset, f.type) for n, f in protocol.PATH.fields.items()},
+                         {n: (f.offset, f.type) for n, f in protocol.STATUS.fields.items()})
+        self.assertEqual(protocol.PATH.flags, {})
+        self.assertNotIn(protocol.PATH.magic, (protocol.COMMAND.magic, protocol.STATUS.magic))
 
     def test_encode_then_decode(self):
         frame = protocol.COMMAND.encode(seq=9, dz=1.5, flags=protocol.COMMAND.flags["STOP"])
@@ -123,9 +132,9 @@ class LayoutTest(unittest.TestCase):
 
 
 class VectorTest(unittest.TestCase):
-    def test_the_document_has_c1_c2_s1_in_order(self):
+    def test_the_document_has_c1_c2_s1_p1_in_order(self):
         # The order tests/protocol/frames_test.cpp reads the hex blocks in.
-        self.assertEqual([v[0] for v in vectors()], ["C1", "C2", "S1"])
+        self.assertEqual([v[0] for v in vectors()], ["C1", "C2", "S1", "P1"])
 
     def test_vectors_decode_to_the_stated_values(self):
         for name, heading, frame, data, body in vectors():
@@ -186,9 +195,15 @@ class BrokenDocumentTest(unittest.TestCase):
                           "Command frame, PC → robot", "magic")
 
     def test_the_real_document_loads(self):
-        command, status, size = protocol.load(DOCUMENT)
-        self.assertEqual((command.magic, status.magic, size),
-                         (protocol.COMMAND.magic, protocol.STATUS.magic, protocol.FRAME_SIZE))
+        command, status, path, size = protocol.load(DOCUMENT)
+        self.assertEqual((command.magic, status.magic, path.magic, size),
+                         (protocol.COMMAND.magic, protocol.STATUS.magic, protocol.PATH.magic,
+                          protocol.FRAME_SIZE))
+
+    def test_a_path_magic_equal_to_the_status_magic_is_an_error(self):
+        self.assert_fails(DOCUMENT.replace("`0x31505443`, the bytes `C T P 1`",
+                                           "`0x31535443`, the bytes `C T S 1`", 1),
+                          "same magic")
 
 
 if __name__ == "__main__":

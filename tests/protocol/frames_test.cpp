@@ -54,6 +54,29 @@ constexpr std::array<unsigned char, frame_size> status_vector = {
     0x01, 0x00, 0x00, 0x00, 0x15, 0xcd, 0x5b, 0x07,  // flags MOVING, clock 123456789 ms
 };
 
+// Vector P1: the path frame before status S1 (protocol v1.1).
+constexpr std::array<unsigned char, frame_size> path_vector = {
+    0x43, 0x54, 0x50, 0x31, 0x07, 0x00, 0x00, 0x00,  // magic 'CTP1', seq 7
+    0x00, 0x90, 0x4a, 0x44, 0x00, 0x00, 0xed, 0xc2,  // x 810.25, y -118.5
+    0x00, 0xc0, 0x82, 0x44, 0x00, 0x00, 0xb4, 0xc2,  // z 1046.0, ez -90.0
+    0x00, 0x00, 0x40, 0x41, 0x00, 0x80, 0x33, 0x43,  // ey 12.0, ex 179.5
+    0x00, 0x00, 0x00, 0x00, 0x0c, 0xcd, 0x5b, 0x07,  // flags none, clock 123456780 ms
+};
+
+PathFrame path_values() {
+  PathFrame p;
+  p.seq = 7;
+  p.x_mm = 810.25f;
+  p.y_mm = -118.5f;
+  p.z_mm = 1046.0f;
+  p.ez_deg = -90.0f;
+  p.ey_deg = 12.0f;
+  p.ex_deg = 179.5f;
+  p.flags = 0;
+  p.clock_ms = 123456780;
+  return p;
+}
+
 CommandFrame command_motion_values() {
   CommandFrame c;
   c.seq = 1;
@@ -155,7 +178,37 @@ TEST(ProtocolVectors, StatusEncodesAndDecodes) {
   expect_same(*d.frame, status_values());
 }
 
-// rapid/PROTOCOL.md carries the same three vectors in ```hex blocks, in the order C1, C2, S1.
+TEST(ProtocolVectors, PathEncodesAndDecodes) {
+  EXPECT_EQ(bytes_of(encode(path_values())), bytes_of(frame_of(path_vector)));
+  const Frame f = frame_of(path_vector);
+  EXPECT_EQ(frame_magic(f), path_magic);
+  const PathDecode d = decode_path(f);
+  ASSERT_TRUE(d.frame.has_value()) << to_string(d.error);
+  EXPECT_EQ(d.frame->seq, 7u);
+  EXPECT_EQ(d.frame->x_mm, 810.25f);
+  EXPECT_EQ(d.frame->y_mm, -118.5f);
+  EXPECT_EQ(d.frame->z_mm, 1046.0f);
+  EXPECT_EQ(d.frame->ez_deg, -90.0f);
+  EXPECT_EQ(d.frame->ey_deg, 12.0f);
+  EXPECT_EQ(d.frame->ex_deg, 179.5f);
+  EXPECT_EQ(d.frame->flags, 0u);
+  EXPECT_EQ(d.frame->clock_ms, 123456780u);
+}
+
+TEST(ProtocolDecode, PathFrameRefusesTheStatusMagicAnyFlagAndNonFiniteValues) {
+  EXPECT_EQ(decode_path(frame_of(status_vector)).error, DecodeError::wrong_magic);
+  EXPECT_EQ(decode_status(frame_of(path_vector)).error, DecodeError::wrong_magic);
+  Frame flagged = frame_of(path_vector);
+  flagged[path_offset::flags] = std::byte{1};  // no path flag is defined
+  EXPECT_EQ(decode_path(flagged).error, DecodeError::unknown_flags);
+  Frame nan = frame_of(path_vector);
+  put_float_bits(nan, path_offset::ey, 0x7fc00000u);
+  EXPECT_EQ(decode_path(nan).error, DecodeError::non_finite);
+  const std::array<std::byte, frame_size - 1> short_frame{};
+  EXPECT_EQ(decode_path(short_frame).error, DecodeError::wrong_size);
+}
+
+// rapid/PROTOCOL.md carries the same four vectors in ```hex blocks, in the order C1, C2, S1, P1.
 TEST(ProtocolVectors, DocumentCarriesTheSameBytes) {
   const std::string path = std::string(CONTOURD_SOURCE_DIR) + "/rapid/PROTOCOL.md";
   std::ifstream in(path);
@@ -179,10 +232,11 @@ TEST(ProtocolVectors, DocumentCarriesTheSameBytes) {
       }
     }
   }
-  ASSERT_EQ(blocks.size(), 3u) << "expected the vectors C1, C2, S1 in " << path;
+  ASSERT_EQ(blocks.size(), 4u) << "expected the vectors C1, C2, S1, P1 in " << path;
   EXPECT_EQ(blocks[0], bytes_of(frame_of(command_motion_vector)));
   EXPECT_EQ(blocks[1], bytes_of(frame_of(command_stop_vector)));
   EXPECT_EQ(blocks[2], bytes_of(frame_of(status_vector)));
+  EXPECT_EQ(blocks[3], bytes_of(frame_of(path_vector)));
 }
 
 TEST(ProtocolOffsets, SeqAndFlagsAreLittleEndianAtTheirOffsets) {

@@ -206,14 +206,14 @@ void check_accesses(const Module& m, std::string_view instruction, bool value_fi
     }
     if (k == expected.size()) {
       problems.push_back(where(*call) + what + " of '" + value + "' with '" + buffer +
-                         "' is not a protocol v1 field access");
+                         "' is not a protocol v1.1 field access");
       continue;
     }
     const FieldAccess& e = expected[k];
     ++uses[k];
     if (optional_arg(*call, "network") != nullptr) {
       problems.push_back(where(*call) + e.field +
-                         ": \\Network makes it big-endian, protocol v1 is little-endian");
+                         ": \\Network makes it big-endian, protocol v1.1 is little-endian");
     }
     const std::optional<double> index = m.evaluate(start);
     if (!index) {
@@ -307,6 +307,7 @@ void check_receive(const Module& m, const ProtocolExpectations& expected,
 ProtocolExpectations expectations_from_frames_hpp() {
   namespace c = p::command_offset;
   namespace s = p::status_offset;
+  namespace t = p::path_offset;
   using enum WireFormat;
   ProtocolExpectations e;
   e.frame_size = p::frame_size;
@@ -315,6 +316,8 @@ ProtocolExpectations expectations_from_frames_hpp() {
       {"FRAME_SIZE", static_cast<double>(p::frame_size)},
       {"COMMAND_MAGIC", static_cast<double>(p::command_magic)},
       {"STATUS_MAGIC", static_cast<double>(p::status_magic)},
+      {"PATH_MAGIC", static_cast<double>(p::path_magic)},
+      {"PATH_FLAGS", 0.0},
       {"SERVER_PORT", static_cast<double>(p::default_port)},
       {"FLAG_MOTION", static_cast<double>(p::flag_motion)},
       {"FLAG_STOP", static_cast<double>(p::flag_stop)},
@@ -352,6 +355,16 @@ ProtocolExpectations expectations_from_frames_hpp() {
       {"status ex", "status_raw", "status_ex", s::ex, float4},
       {"status flags", "status_raw", "status_flags", s::flags, udint},
       {"status clock", "status_raw", "status_clock_ms", s::clock_ms, udint},
+      {"path magic", "path_raw", "PATH_MAGIC", t::magic, udint},
+      {"path seq", "path_raw", "status_seq", t::seq, udint},
+      {"path x", "path_raw", "planned.trans.x", t::x, float4},
+      {"path y", "path_raw", "planned.trans.y", t::y, float4},
+      {"path z", "path_raw", "planned.trans.z", t::z, float4},
+      {"path ez", "path_raw", "path_ez", t::ez, float4},
+      {"path ey", "path_raw", "path_ey", t::ey, float4},
+      {"path ex", "path_raw", "path_ex", t::ex, float4},
+      {"path flags", "path_raw", "PATH_FLAGS", t::flags, udint},
+      {"path clock", "path_raw", "path_clock_ms", t::clock_ms, udint},
   };
   return e;
 }

@@ -50,17 +50,22 @@ TEST(RapidConsistency, ModuleAgreesWithFramesHpp) {
   EXPECT_TRUE(problems.empty()) << all(problems);
 }
 
-TEST(RapidConsistency, ExpectationsTileBothFramesWithFourByteFields) {
-  // The expectation table itself covers every byte of both 40-byte frames exactly once (the
-  // float bit-pattern reads share their offsets with the \Float4 reads).
+TEST(RapidConsistency, ExpectationsTileEveryFrameWithFourByteFields) {
+  // The expectation table itself covers every byte of each 40-byte frame (command, status, path:
+  // one rawbytes buffer each) exactly once (the float bit-pattern reads share their offsets with
+  // the \Float4 reads).
   const ProtocolExpectations e = expectations_from_frames_hpp();
-  for (const auto* accesses : {&e.unpacks, &e.packs}) {
+  for (const char* buffer : {"cmd_raw", "status_raw", "path_raw"}) {
     std::vector<int> covered(protocol::frame_size, 0);
-    for (const FieldAccess& a : *accesses) {
-      if (a.value.rfind("float_bits", 0) == 0) continue;
-      for (std::size_t b = a.offset; b < a.offset + 4; ++b) ++covered.at(b);
+    for (const auto* accesses : {&e.unpacks, &e.packs}) {
+      for (const FieldAccess& a : *accesses) {
+        if (a.buffer != buffer || a.value.rfind("float_bits", 0) == 0) continue;
+        for (std::size_t b = a.offset; b < a.offset + 4; ++b) ++covered.at(b);
+      }
     }
-    for (std::size_t b = 0; b < protocol::frame_size; ++b) EXPECT_EQ(covered[b], 1) << "byte " << b;
+    for (std::size_t b = 0; b < protocol::frame_size; ++b) {
+      EXPECT_EQ(covered[b], 1) << buffer << " byte " << b;
+    }
   }
 }
 

@@ -33,7 +33,7 @@ CYCLES = int(sys.argv[3]) if len(sys.argv) > 3 else 20000
 SEED = 20261214
 # The frame layout, from rapid/PROTOCOL.md.
 FRAME = protocol.FRAME_SIZE
-COMMAND, STATUS = protocol.COMMAND, protocol.STATUS
+COMMAND, STATUS, PATH = protocol.COMMAND, protocol.STATUS, protocol.PATH
 
 
 class Injector:
@@ -84,7 +84,11 @@ class Injector:
             self.drop_down()
 
     def status_down(self, frame):
-        """Translate the status seq and forward, maybe with a fault instead."""
+        """Translate the status seq and forward, maybe with a fault instead. A path frame (its
+        seq at the status frame's offset) is translated and forwarded as it is."""
+        if PATH.read(frame, "magic") == PATH.magic:
+            self.to_down(self.translate_only(frame))
+            return
         seq = STATUS.read(frame, "seq")
         conn, down_seq = self.seq_map.get(seq, (None, 0))
         frame = bytearray(frame)

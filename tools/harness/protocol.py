@@ -1,6 +1,6 @@
-"""The robot link's frames (protocol v1), read from rapid/PROTOCOL.md at import time: the
-tables "Command frame, PC → robot" and "Status frame, robot → PC" (offset | type | field | unit
-| meaning) give each frame's fields, the flag tables (bit | value | name | meaning) its flag
+"""The robot link's frames (protocol v1.1), read from rapid/PROTOCOL.md at import time: the
+tables "Command frame, PC → robot", "Status frame, robot → PC" and "Path frame, robot → PC"
+(offset | type | field | unit | meaning) give each frame's fields, the flag tables (bit | value | name | meaning) its flag
 bits, the magic row its magic, and "Transport and roles" the frame size. Nothing of the layout is
 typed here; a document these rules cannot read is a ProtocolDocError naming the file and the
 table, raised when this module is imported.
@@ -18,6 +18,7 @@ from . import paths
 
 COMMAND_TABLE = "Command frame, PC → robot"
 STATUS_TABLE = "Status frame, robot → PC"
+PATH_TABLE = "Path frame, robot → PC"
 TRANSPORT_SECTION = "Transport and roles"
 FIELD_COLUMNS = ["offset", "type", "field", "unit", "meaning"]
 FLAG_COLUMNS = ["bit", "value", "name", "meaning"]
@@ -148,7 +149,7 @@ def _table(source, doc_sections, title, columns, what):
                            f"{' | '.join(columns)}")
 
 
-def _frame(source, doc_sections, title, size):
+def _frame(source, doc_sections, title, size, flags_required=True):
     where = f"{source}: table '{title}'"
     fields, magic = [], None
     for row in _table(source, doc_sections, title, FIELD_COLUMNS, "fields"):
@@ -185,6 +186,8 @@ def _frame(source, doc_sections, title, size):
                                f"{', '.join(names)}")
 
     flags = {}
+    if not flags_required:
+        return Frame(title, magic, size, fields, flags)
     for row in _table(source, doc_sections, title, FLAG_COLUMNS, "flag bits"):
         if len(row) != len(FLAG_COLUMNS):
             raise ProtocolDocError(f"{where}: flag row {' | '.join(row)}: not "
@@ -201,7 +204,7 @@ def _frame(source, doc_sections, title, size):
 
 
 def load(text, source=paths.PROTOCOL_MD):
-    """(command Frame, status Frame, frame size) from the text of PROTOCOL.md."""
+    """(command Frame, status Frame, path Frame, frame size) from the text of PROTOCOL.md."""
     doc = sections(text)
     transport = doc.get(TRANSPORT_SECTION, "")
     m = re.search(r"exactly \*\*(\d+) bytes\*\*", transport)
@@ -211,9 +214,11 @@ def load(text, source=paths.PROTOCOL_MD):
     size = int(m.group(1))
     command = _frame(source, doc, COMMAND_TABLE, size)
     status = _frame(source, doc, STATUS_TABLE, size)
-    if command.magic == status.magic:
-        raise ProtocolDocError(f"{source}: the command and status frames have the same magic")
-    return command, status, size
+    path = _frame(source, doc, PATH_TABLE, size, flags_required=False)
+    if len({command.magic, status.magic, path.magic}) != 3:
+        raise ProtocolDocError(f"{source}: two of the command, status and path frames have the "
+                               "same magic")
+    return command, status, path, size
 
 
 def _load_document():
@@ -226,4 +231,4 @@ def _load_document():
     return load(text)
 
 
-COMMAND, STATUS, FRAME_SIZE = _load_document()
+COMMAND, STATUS, PATH, FRAME_SIZE = _load_document()

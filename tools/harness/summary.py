@@ -110,6 +110,18 @@ def command_lag_s(truth):
     return fine / 1000.0
 
 
+def daemon_lag_ms(run):
+    """The predictive mode's own lag (telemetry `lag_ms`, measured from the robot's path frames
+    or configured): its median over the running cycles that had one. None when it had none (the
+    paper's law, or a telemetry file from before the column)."""
+    lags = sorted(float(r["lag_ms"]) for r in run
+                  if r.get("state") == "running" and float(r.get("lag_ms", "-1")) >= 0.0)
+    if not lags:
+        return None
+    mid = len(lags) // 2
+    return round(lags[mid] if len(lags) % 2 else 0.5 * (lags[mid - 1] + lags[mid]))
+
+
 def fraction(part, whole):
     return round(part / whole, 4) if whole else 0.0
 
@@ -143,6 +155,7 @@ def summarize(scenario, run, truth, verdict, test_axis, test_frequency_hz, clock
         "distance_mm": round(distance, 1),
         "command_lag_ms": (None if (lag := command_lag_s(truth)) is None
                            else round(lag * 1000.0)),
+        "daemon_lag_ms": daemon_lag_ms(run),
         "contact_fraction": fraction(verdict["contact_steps"], steps),
         "within_range_fraction": fraction(verdict["in_range_steps"], steps),
         "flat_fraction": fraction(verdict["flat_steps"], steps),

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "contourd/control/conventions.hpp"
 
@@ -41,6 +42,21 @@ ChainPose apply_step(const ChainPose& from, const ChainStep& step);
 
 /// A status frame's target (the TCP of the tool in force, orientation) as a mid-stroke pose.
 ChainPose pose_from_tcp(const Vec3& tcp_mm, const Mat3& rot, double tool_dz_mm);
+
+/// How far apart two poses are, for locating one on the path: the mid points' distance plus the
+/// turn between the orientations counted as the move of a point `turn_radius_mm` from its axis
+/// (a tool turning about its TCP at mid stroke moves its mid point hardly at all).
+inline constexpr double turn_radius_mm = 100.0;
+/// The pose `b` relative to `a` as one 6-vector: (mid_b - mid_a, turn_radius_mm x rotation
+/// vector of a^T b), in mm.
+Eigen::Matrix<double, 6, 1> pose_offset_mm(const ChainPose& a, const ChainPose& b);
+
+/// Where a pose of the robot's path planner lies on the commanded path (CommandChain::locate).
+struct PathFix {
+  bool found = false;
+  double t_s = 0.0;      ///< the commanded path's time of the nearest point
+  double miss_mm = 0.0;  ///< how far the pose is from it
+};
 
 class CommandChain {
  public:
@@ -73,6 +89,28 @@ class CommandChain {
   /// before start().
   bool at(double t_s, ChainPose& out) const;
   std::size_t size() const { return count_; }
+
+  /// The extension of the tool in force after command `seq` (seq 0 or none kept: the start's):
+  /// what a status frame's TCP of that seq is measured with.
+  double tool_dz_after(std::uint32_t seq) const;
+  /// The time at which the commanded path passes nearest to `pose` (a pose the robot's path
+  /// planner reports, issue 14; distances as pose_offset_mm): the nearest point on the straight
+  /// pieces between consecutive targets at least `min_step_mm` apart, up to time `t_max_s`, if it
+  /// lies within `max_miss_mm`. Not found where it would be ambiguous: at the end of a piece after
+  /// which the path stands still (the robot may be waiting there), or at the start of one before
+  /// which it did (it may not have left yet). Only times from `t_from_s` on count (the planner only
+  /// moves forward along the path: the time it was found at last), and of the pieces that pass
+  /// within `slack_mm` of the nearest, the earliest: a path that passes the same place twice (an
+  /// operator going back over it) is read at the pass the planner reaches first.
+  PathFix locate(const ChainPose& pose, double t_max_s, double min_step_mm, double max_miss_mm,
+                 double t_from_s = -std::numeric_limits<double>::infinity(),
+                 double slack_mm = 0.1) const;
+  /// Whether `pose` is within `near_mm` of the start pose (pose_offset_mm), and the time the
+  /// commanded path leaves the start (the start of its first piece at least `min_step_mm` long) in
+  /// `leaves_t_s`; false if it has no such piece (nothing to leave for yet) or the pose is
+  /// elsewhere.
+  bool at_start(const ChainPose& pose, double min_step_mm, double near_mm,
+                double& leaves_t_s) const;
 
  private:
   struct Entry {

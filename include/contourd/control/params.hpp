@@ -42,9 +42,17 @@ using vocabulary::to_string;
 enum class Authority : std::uint8_t { operator_, computer };
 
 /// The predictive mode (issue 14; tool_predictor.hpp and control_law.hpp explain the method).
+/// Where the predictive mode's lag comes from.
+enum class LagSource : std::uint8_t {
+  robot,       ///< measured from the robot's path frames (protocol v1.1) plus servo_lag_s
+  configured,  ///< lag_s as configured
+};
+
 struct PredictionParams {
   bool enabled = false;
-  double lag_s = 0.75;           ///< from the robot taking a command to the readings showing it
+  LagSource lag_source = LagSource::robot;
+  double lag_s = 0.75;  ///< configured: from the robot taking a command to the readings showing it
+  double servo_lag_s = 0.0;      ///< robot: what the servos add behind the planned path it reports
   double gain = 0.5;             ///< of the error the commands in flight leave, corrected per cycle
   double window_mm = 80.0;       ///< the surface is fitted over at most this much of the path ...
   double window_min_mm = 20.0;   ///< ... and at least this much (as much as it predicts ahead)

@@ -8,7 +8,11 @@
 //      again while the first correction is still queued.
 //   2. Contact samples: a reading taken at t was made with the robot at the commanded path's
 //      pose of t - L. There the plate pivot is at mid + R (0, 0, dz) and the surface normal
-//      (towards the tool) R Rx(theta_x) Ry(theta_y) (0, 0, -1), in the base frame, L = lag_s.
+//      (towards the tool) R Rx(theta_x) Ry(theta_y) (0, 0, -1), in the base frame. L is measured
+//      (lag_source robot): each path frame (protocol v1.1) says where the robot's path planner is;
+//      the commanded path was there L_path earlier (CommandChain::locate, LagEstimate's median);
+//      L = L_path + servo_lag_s, what the servos lag behind the planner (no robot reports it).
+//      Or L = lag_s as configured (lag_source configured).
 //   3. The surface ahead (SurfaceFit): a quadratic height profile along the travel, over the
 //      newest window_mm of the path, predicts the surface point P* and normal n* under the end of
 //      the commanded path plus this cycle's tangential step.
@@ -19,15 +23,18 @@
 //                  n_tool = R^T n*,  theta_y = asin(-n_tool.x),  theta_x = atan2(n_tool.y,
 //                  -n_tool.z)
 //
-// What it assumes: the lag is constant over a run; the surface is smooth over the window and the
-// distance ahead (lag x speed); the robot executes the commanded path (its servo follows it
-// closely). It cannot see an edge or a step before the tool has touched it, nor a curvature that
-// changes within the distance ahead. When it cannot predict it says why (status) and the law
-// falls back to the paper's. Pure computation, fixed size, no allocation.
+// What it assumes: the lag changes slowly (the median of the newest 15 measurements follows it);
+// the surface is smooth over the window and the distance ahead (lag x speed); the robot executes
+// the commanded path (its servo follows it closely). It cannot see an edge or a step before the
+// tool has touched it, nor a curvature that changes within the distance ahead. When it cannot
+// predict it says why (status) and the law falls back to the paper's. Pure computation, fixed size,
+// no allocation.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "contourd/control/command_chain.hpp"
+#include "contourd/control/lag_estimate.hpp"
 #include "contourd/control/params.hpp"
 #include "contourd/control/surface_fit.hpp"
 
@@ -36,6 +43,7 @@ namespace contourd::control {
 enum class PredictionStatus : std::uint8_t {
   off,              ///< prediction disabled
   no_robot_target,  ///< no status frame since the last reset: the commanded path is unknown
+  lag_unmeasured,   ///< lag_source robot: too few path frames located on the path yet
   history_short,    ///< the commanded path does not yet reach back one lag
   fit_refused,      ///< SurfaceFit refused (its status says why)
   tool_off_normal,  ///< the tool axis more than 60 deg from the predicted normal
@@ -54,6 +62,7 @@ struct ToolPrediction {
   double dz_end_mm = 0.0;
   double theta_x_end_deg = 0.0;
   double theta_y_end_deg = 0.0;
+  double lag_s = 0.0;            ///< the lag in use (measured or configured)
   double ahead_mm = 0.0;         ///< from the newest contact to the predicted point
   double rms_residual_mm = 0.0;  ///< the fit's quality (SurfacePrediction)
   double rms_normal_error_deg = 0.0;
@@ -74,6 +83,13 @@ class ToolPredictor {
   /// A status frame: the robot's target after command `seq` (seq 0: a connection's first
   /// frame), TCP position and orientation in the base frame, at time `t_s`.
   void robot_target(std::uint32_t seq, const Vec3& tcp_mm, const Mat3& rot, double t_s);
+  /// A path frame (protocol v1.1) with status seq `seq`: the path planner's TCP (the tool of
+  /// command `seq`) and orientation at `t_s`. Located on the commanded path, it measures the lag.
+  void robot_path(std::uint32_t seq, const Vec3& tcp_mm, const Mat3& rot, double t_s);
+  /// The lag in use: measured (plus servo_lag_s) or configured; negative while unmeasured. While
+  /// the planner has not yet left the start, at least the time since the path left it.
+  double lag_s() const;
+  const LagEstimate& lag_estimate() const { return lag_; }
   /// A command sent at `t_s`.
   void command_sent(std::uint32_t seq, const ChainStep& step, double t_s);
   /// A reading taken at `t_s`: one contact sample.
@@ -89,6 +105,15 @@ class ToolPredictor {
   PredictionParams params_;
   CommandChain chain_;
   SurfaceFit fit_;
+  LagEstimate lag_;
+  double planner_t_s_ = -std::numeric_limits<double>::infinity();  ///< where it was found last
+  bool have_planned_ = false;
+  ChainPose planned_;  ///< the previous path frame's
+  /// While the newest path frame has the planner still at the start of a path that has moved
+  /// on: the lag is at least the time since the path left the start (a bound, not a measurement:
+  /// it covers the first cycles after a start, before the first move has reached the robot).
+  bool planner_at_start_ = false;
+  double lag_floor_s_ = 0.0;
   std::uint32_t newest_seq_ = 0;  ///< of the newest command sent: a restart waits for its status
   bool any_sent_ = false;
   double tool_dz_mm_ = 0.0;  ///< the extension in force after the newest command

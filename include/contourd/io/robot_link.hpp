@@ -1,5 +1,5 @@
 #pragma once
-// The robot link: protocol v1 over TCP, contourd the client (asio_robot_link), or ABB's EGM over
+// The robot link: protocol v1.1 over TCP, contourd the client (asio_robot_link), or ABB's EGM over
 // UDP (egm_robot_link). Every call comes from the cycle thread and is bounded: connecting, reading
 // and writing are non-blocking steps driven by poll(); no call blocks longer than the configured
 // bound.
@@ -49,6 +49,10 @@ struct StatusEvent {
   /// Arrival time, CLOCK_MONOTONIC: the kernel's receive time of the frame where the socket
   /// gives it (LinkStats::kernel_stamped_frames), else the time it was read.
   util::Nanos t_ns = 0;
+  /// Protocol v1.1: the path frame the robot sent right before this status frame (the planned
+  /// pose at that moment). False from a robot that sends none (protocol v1) and from EGM.
+  bool has_path = false;
+  protocol::PathFrame path{};
 };
 
 class RobotLink {

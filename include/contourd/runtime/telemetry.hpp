@@ -50,6 +50,7 @@ struct TelemetryRecord {
   const char* prediction = "off";
   double pred_dz_mm = 0, pred_theta_x_deg = 0, pred_theta_y_deg = 0;
   double ahead_mm = 0;
+  double lag_ms = -1;  ///< the predictive mode's lag in use; -1: off or not measured yet
 };
 
 enum class LogLevel : std::uint8_t { debug, info, warn, error };

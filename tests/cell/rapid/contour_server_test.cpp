@@ -89,7 +89,9 @@ struct FakeWorld {
   /// to main; while it is set a MoveL waits.
   bool stop_move_active = false;
   std::deque<Bytes> inbox;
-  std::vector<Bytes> sent;
+  std::vector<Bytes> sent;                       ///< status frames
+  std::vector<Bytes> paths;                      ///< path frames
+  std::vector<std::size_t> paths_before_status;  ///< paths.size() when each status was sent
   std::vector<std::string> calls;
   Value last_move_target;
   float last_move_time = 0;
@@ -161,8 +163,16 @@ struct FakeWorld {
     m["SocketSend"] = [this](Arguments& a, CallContext& c) {
       if (client_closed) c.raise(ErrorCode::ERR_SOCK_CLOSED, "closed by the peer");
       const RawBytes& raw = a.ref("RawData").as_rawbytes();
-      sent.emplace_back(raw.bytes.begin(),
-                        raw.bytes.begin() + static_cast<std::ptrdiff_t>(raw.length));
+      Bytes bytes(raw.bytes.begin(), raw.bytes.begin() + static_cast<std::ptrdiff_t>(raw.length));
+      // Protocol v1.1: a path frame ("CTP1") goes right before each status frame.
+      const bool path = bytes.size() >= 4 && bytes[0] == 0x43 && bytes[1] == 0x54 &&
+                        bytes[2] == 0x50 && bytes[3] == 0x31;
+      if (path) {
+        paths.push_back(std::move(bytes));
+      } else {
+        sent.push_back(std::move(bytes));
+        paths_before_status.push_back(paths.size());
+      }
       return Value{};
     };
     m["MoveL"] = [this](Arguments& a, CallContext& c) {
@@ -261,6 +271,18 @@ TEST(RapidContourServerRun, ServesAClientFrameByFrame) {
   EXPECT_EQ(std::fabs(f32(sync, 28)), 180.0f);  // ex of the tool-down orientation
   EXPECT_EQ(u32(sync, 32), 0u);
   EXPECT_EQ(u32(sync, 36), 0u);  // the robot clock restarts with each connection
+  // Right before it, its path frame: the planner's TCP now (CRobT), with the status's seq.
+  ASSERT_EQ(world.paths.size(), 1u);
+  ASSERT_EQ(world.paths_before_status[0], 1u);
+  const Bytes& path = world.paths[0];
+  ASSERT_EQ(path.size(), 40u);
+  EXPECT_EQ(u32(path, 0), 0x31505443u);  // "CTP1"
+  EXPECT_EQ(u32(path, 4), 0u);
+  EXPECT_EQ(f32(path, 8), 800.0f);
+  EXPECT_EQ(f32(path, 16), 1000.0f);
+  EXPECT_EQ(std::fabs(f32(path, 28)), 180.0f);
+  EXPECT_EQ(u32(path, 32), 0u);  // no path flags
+  EXPECT_EQ(u32(path, 36), 0u);
   EXPECT_NE(std::find(world.calls.begin(), world.calls.end(), "PulseDO"), world.calls.end());
 
   // C1: a MOTION step, seq 1.
@@ -272,6 +294,9 @@ TEST(RapidContourServerRun, ServesAClientFrameByFrame) {
   EXPECT_EQ(u32(status, 4), 1u);
   EXPECT_EQ(u32(status, 32), 1u);  // MOVING
   EXPECT_EQ(u32(status, 36), 100u);
+  ASSERT_EQ(world.paths.size(), 2u);
+  EXPECT_EQ(world.paths_before_status[1], 2u);
+  EXPECT_EQ(u32(world.paths[1], 4), 1u);  // the path frame carries its status's seq
   const Pose start{Vec3(800, 0, 1000), Orient{0, 1, 0, 0}};
   const Pose retooled = rounded(rel_tool(start, 0, 0, 3));  // dz = 3 mm
   const Pose target = rounded(rel_tool(retooled, 1.5, -2.25, 0.5, {0.75, -1.0, 0.0}));

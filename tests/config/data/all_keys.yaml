@@ -37,7 +37,9 @@ control:
     tracking_time_s: 3
   prediction:
     enabled: false
+    lag_source: configured
     lag_s: 0.6
+    servo_lag_s: 0.05
     gain: 0.4
     window_mm: 90
     window_min_mm: 25

@@ -389,6 +389,73 @@ TEST(AsioRobotLink, NonFinitePoseClosesTheConnection) {
                           "status frame with a non-finite pose value; connection closed");
 }
 
+TEST(AsioRobotLink, UndefinedPathFlagsCloseTheConnection) {
+  protocol::PathFrame p;
+  p.seq = 1;
+  p.flags = 0x2u;  // protocol v1.1 defines no path flag
+  expect_bad_frame_closes(
+      protocol::encode(p),
+      "path frame with undefined flag bits 0x00000002 (defined: 0x0); connection closed");
+}
+
+TEST(AsioRobotLink, NonFinitePathPoseClosesTheConnection) {
+  protocol::PathFrame p;
+  p.seq = 1;
+  p.x_mm = std::numeric_limits<float>::quiet_NaN();
+  expect_bad_frame_closes(protocol::encode(p),
+                          "path frame: non-finite float field (NaN or infinity); connection "
+                          "closed");
+}
+
+// Protocol v1.1: the path frame right before a status frame of the same seq goes with it; one of
+// another seq, or none (a v1 robot), leaves the status without a path.
+TEST(AsioRobotLink, APathFrameGoesWithTheStatusFrameOfItsSeq) {
+  FakeRobotServer robot;
+  const std::unique_ptr<AsioRobotLink> owned_link = test::open_link(loopback_config(robot.port()));
+  ASSERT_TRUE(owned_link);
+  AsioRobotLink& link = *owned_link;
+  connect(link, robot);
+  deliver(robot, link, status(0));
+  EXPECT_FALSE(link.latest_status().has_path);  // a v1 robot: no path frames
+
+  protocol::PathFrame p;
+  p.seq = 1;
+  p.x_mm = 990.5f;
+  p.y_mm = -251.0f;
+  p.z_mm = 801.25f;
+  p.ez_deg = 89.5f;
+  p.ey_deg = -0.25f;
+  p.ex_deg = 179.75f;
+  p.clock_ms = 123450u;
+  // Both in one send, as the robot's two sends arrive: the link splits them by magic.
+  const protocol::Frame pf = protocol::encode(p), sf = protocol::encode(status(1));
+  std::vector<std::byte> both(pf.begin(), pf.end());
+  both.insert(both.end(), sf.begin(), sf.end());
+  ASSERT_TRUE(robot.send_raw(both));
+  ASSERT_TRUE(link.wait_status(monotonic_now_ns() + 2000 * ms)) << link.last_error();
+  const StatusEvent& latest = link.latest_status();
+  EXPECT_EQ(latest.frame.seq, 1u);
+  ASSERT_TRUE(latest.has_path);
+  EXPECT_EQ(latest.path.seq, 1u);
+  EXPECT_EQ(latest.path.x_mm, 990.5f);
+  EXPECT_EQ(latest.path.y_mm, -251.0f);
+  EXPECT_EQ(latest.path.z_mm, 801.25f);
+  EXPECT_EQ(latest.path.ez_deg, 89.5f);
+  EXPECT_EQ(latest.path.ey_deg, -0.25f);
+  EXPECT_EQ(latest.path.ex_deg, 179.75f);
+  EXPECT_EQ(latest.path.clock_ms, 123450u);
+  EXPECT_EQ(link.stats().status_frames, 2u);  // a path frame is not a status (nor a sync)
+
+  p.seq = 7;  // not the seq of the status that follows: not its path
+  ASSERT_TRUE(robot.send_raw(protocol::encode(p)));
+  deliver(robot, link, status(2));
+  EXPECT_FALSE(link.latest_status().has_path);
+  deliver(robot, link, status(3));  // nor of any later one
+  EXPECT_FALSE(link.latest_status().has_path);
+  EXPECT_EQ(link.stats().protocol_errors, 0u);
+  EXPECT_EQ(link.state(), LinkState::connected);
+}
+
 TEST(AsioRobotLink, ATruncatedFrameIsAProtocolError) {
   FakeRobotServer robot;
   const std::unique_ptr<AsioRobotLink> owned_link = test::open_link(loopback_config(robot.port()));
