@@ -75,9 +75,10 @@ control:
     lag_source: robot            # robot | configured. The lag from the robot taking a command
                                  # (its status frame) to the readings showing it. robot: measured
                                  # from the robot's path frames (protocol v1.1: where its path
-                                 # planner is), plus servo_lag_s; until 5 are located on the path
-                                 # (or from a v1 module, never) the law is the paper's and the
-                                 # telemetry says lag_unmeasured. configured: lag_s. default: robot
+                                 # planner is), plus servo_lag_s; until the first is located on
+                                 # the path (from a v1 module: never) the law is the paper's and
+                                 # the telemetry says lag_unmeasured. configured: lag_s.
+                                 # default: robot
     lag_s: 0.75                  # lag_source configured only: the whole lag, s; 0 to 5.
                                  # default: 0.75
     servo_lag_s: 0.0             # lag_source robot only: what the servos lag behind the planned

@@ -43,7 +43,7 @@ namespace contourd::control {
 enum class PredictionStatus : std::uint8_t {
   off,              ///< prediction disabled
   no_robot_target,  ///< no status frame since the last reset: the commanded path is unknown
-  lag_unmeasured,   ///< lag_source robot: too few path frames located on the path yet
+  lag_unmeasured,   ///< lag_source robot: no path frame located on the path yet
   history_short,    ///< the commanded path does not yet reach back one lag
   fit_refused,      ///< SurfaceFit refused (its status says why)
   tool_off_normal,  ///< the tool axis more than 60 deg from the predicted normal
