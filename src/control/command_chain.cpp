@@ -110,44 +110,44 @@ double CommandChain::tool_dz_after(std::uint32_t seq) const {
 PathFix CommandChain::locate(const ChainPose& pose, double t_max_s, double min_step_mm,
                              double max_miss_mm, double t_from_s, double slack_mm) const {
   if (!started_) return PathFix{};
-  // Piece i runs from target i - 1 (the start for i = 0) to target i.
+  // Piece i runs from target i - 1 (the start for i = 0) to target i: its offset, once.
   const auto from = [this](std::size_t i) -> const ChainPose& {
     return i == 0 ? start_pose_ : entry(i - 1).pose;
   };
   const auto from_t = [this](std::size_t i) { return i == 0 ? start_t_s_ : entry(i - 1).t_s; };
-  const auto moving = [&](std::size_t i) {
-    return i < count_ && pose_offset_mm(from(i), entry(i).pose).norm() >= min_step_mm;
-  };
-  // The nearest point of piece i, if it counts: on a moving piece, within the miss, at a time in
+  std::array<Eigen::Matrix<double, 6, 1>, capacity> piece;
+  std::array<bool, capacity + 1> moving{};  // moving[count_]: after the newest, nothing moves
+  for (std::size_t i = 0; i < count_; ++i) {
+    piece[i] = pose_offset_mm(from(i), entry(i).pose);
+    moving[i] = piece[i].norm() >= min_step_mm;
+  }
+  // The nearest point of each piece that counts: a moving piece, within the miss, at a time in
   // [t_from_s, t_max_s], not at an end where the path stands still.
-  const auto fix_on = [&](std::size_t i) {
-    PathFix fix;
-    if (!moving(i)) return fix;
+  std::array<PathFix, capacity> fixes{};
+  double best_miss = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < count_; ++i) {
     const double t0 = from_t(i), t1 = entry(i).t_s;
+    if (!moving[i] || t1 < t_from_s || t0 > t_max_s) continue;
     // In the piece's start frame: the piece is the straight line from 0 to ab (small turns add
     // as rotation vectors), the pose the point ap.
-    const Eigen::Matrix<double, 6, 1> ab = pose_offset_mm(from(i), entry(i).pose);
+    const Eigen::Matrix<double, 6, 1>& ab = piece[i];
     const Eigen::Matrix<double, 6, 1> ap = pose_offset_mm(from(i), pose);
     const double length = ab.norm();
     const double f = std::clamp(ap.dot(ab) / (length * length), 0.0, 1.0);
     const double miss = (f * ab - ap).norm();
     // Within a tenth of min_step_mm of an end counts as at it (the poses travel as floats).
     const double near_mm = 0.1 * min_step_mm;
-    if (miss > max_miss_mm) return fix;
-    if (f * length <= near_mm && (i == 0 || !moving(i - 1))) return fix;  // not left the start?
-    if ((1.0 - f) * length <= near_mm && !moving(i + 1)) return fix;      // waiting at the end?
+    if (miss > max_miss_mm) continue;
+    if (f * length <= near_mm && (i == 0 || !moving[i - 1])) continue;  // not left the start?
+    if ((1.0 - f) * length <= near_mm && !moving[i + 1]) continue;      // waiting at the end?
     const double t = t0 + f * (t1 - t0);
-    if (t > t_max_s || t < t_from_s) return fix;
-    return PathFix{true, t, miss};
-  };
-  double best_miss = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < count_; ++i) {
-    const PathFix fix = fix_on(i);
-    if (fix.found) best_miss = std::min(best_miss, fix.miss_mm);
+    if (t > t_max_s || t < t_from_s) continue;
+    fixes[i] = PathFix{true, t, miss};
+    best_miss = std::min(best_miss, miss);
   }
+  // Of the pieces within slack_mm of the nearest, the earliest.
   for (std::size_t i = 0; i < count_; ++i) {
-    const PathFix fix = fix_on(i);
-    if (fix.found && fix.miss_mm <= best_miss + slack_mm) return fix;
+    if (fixes[i].found && fixes[i].miss_mm <= best_miss + slack_mm) return fixes[i];
   }
   return PathFix{};
 }
