@@ -1,6 +1,6 @@
 # contourd configuration for the virtual cell's fast preset (config/cell-fast.yaml: the RAPID
 # socket module at its shortest move time, 20 ms, about 50 ms from command to motion).
-# config/cell-contourd.yaml with the timing, per-cycle limits and gains scaled to the shorter
+# config/cell-contourd-paper.yaml with the timing, per-cycle limits and gains scaled to the shorter
 # cycle; every key is documented in config/contourd.yaml. tools/run-scenario rewrites
 # sensors.sysfs_root, robot.port, telemetry.csv_path, the mode, speeds and joystick script.
 

@@ -1,11 +1,14 @@
-# contourd configuration for the virtual cell (contour-cell, src/cell/README.md): the same keys
+# contourd configuration for the virtual cell (contour-cell, src/cell/README.md): the predictive
+# mode on (issue 14; README, "Beyond the paper: the predictive mode"). Otherwise exactly
+# config/cell-contourd-paper.yaml, which reproduces the paper with prediction off. The same keys
 # as config/contourd.yaml, which documents every one; only the values differ. The robot is the
-# cell's controller on 127.0.0.1, the sync is its status frames, the sensors are the cell's IIO
-# sysfs tree, and the joystick is a script (tools/run-scenario rewrites sensors.sysfs_root,
-# robot.port, telemetry.csv_path, the mode, speeds and the joystick script per scenario).
+# cell's controller on 127.0.0.1, the sync is its status and path frames, the sensors are the
+# cell's IIO sysfs tree, and the joystick is a script (tools/run-scenario rewrites
+# sensors.sysfs_root, robot.port, telemetry.csv_path, the mode, speeds and the joystick script per
+# scenario).
 #
 # Tool (config/cell-tool.yaml): stroke +-8 mm, plate joints +-12 deg; paper timing
-# (config/cell-paper.yaml): 150 ms cycle, about 800 ms from command to motion.
+# (config/cell-paper.yaml): 150 ms cycle, about 740 ms from the robot taking a command to moving.
 
 cycle:
   period_s: 0.150            # = robot.cycle_s of the paper preset
@@ -16,6 +19,24 @@ cycle:
 # stability limit of an integrator behind that delay (about 0.3 per cycle). P 0.1 gives the
 # static step test 4.5 % overshoot and no secondary overshoot (0.15: 22 %).
 control:
+  # The predictive mode (README, "Beyond the paper: the predictive mode"). Its corrections come
+  # from the surface it fits ahead; the PIDs below are its fallback (and the paper's law).
+  prediction:
+    enabled: true
+    lag_source: robot       # measured from the module's path frames (protocol v1.1) ...
+    servo_lag_s: 0.08       # ... plus the paper preset's servo time constant (cell-*.yaml)
+    gain: 0.5
+    window_mm: 80.0
+    window_min_mm: 20.0
+    max_samples: 16
+    cubic_span_mm: 0.0
+    horizon_start_mm: 50.0
+    horizon_min_mm: 10.0
+    horizon_max_mm: 150.0
+    horizon_growth_mm_s: 10.0
+    max_turn_deg: 10.0
+    measured_free_scale: 1.5
+    measured_stop_scale: 2.3
   dz:
     P: 0.1
     I: 0.0

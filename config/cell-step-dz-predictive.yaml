@@ -1,7 +1,7 @@
 # contourd configuration for the virtual cell's static step test of dz with the predictive mode
-# (tools/scenarios/step-dz-predictive.yaml, issue 14): config/cell-step-dz.yaml (the paper's
-# configuration plus the commissioning test signal, a 0.1 Hz square-wave set point at 50 %
-# amplitude) with control.prediction as in config/cell-contourd-predictive.yaml.
+# (tools/scenarios/step-dz-predictive.yaml, issue 14): config/cell-contourd.yaml (the predictive
+# mode on) plus the commissioning test signal, a 0.1 Hz square-wave set point at 50 % amplitude
+# (4 mm = 50 % of the 8 mm stroke), as config/cell-step-dz.yaml adds it to the paper's.
 
 cycle:
   period_s: 0.150            # = robot.cycle_s of the paper preset
@@ -12,6 +12,8 @@ cycle:
 # stability limit of an integrator behind that delay (about 0.3 per cycle). P 0.1 gives the
 # static step test 4.5 % overshoot and no secondary overshoot (0.15: 22 %).
 control:
+  # The predictive mode (README, "Beyond the paper: the predictive mode"). Its corrections come
+  # from the surface it fits ahead; the PIDs below are its fallback (and the paper's law).
   prediction:
     enabled: true
     lag_source: robot       # measured from the module's path frames (protocol v1.1) ...

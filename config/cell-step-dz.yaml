@@ -1,6 +1,6 @@
 # contourd configuration for the virtual cell's static step test (paper 5.1), dz,
-# (tools/scenarios/step-dz.yaml): config/cell-contourd.yaml plus the commissioning test signal,
-# a 0.1 Hz square-wave set point at 50 % amplitude (4 mm = 50 % of the 8 mm stroke).
+# (tools/scenarios/step-dz.yaml): config/cell-contourd-paper.yaml plus the commissioning test
+# signal, a 0.1 Hz square-wave set point at 50 % amplitude (4 mm = 50 % of the 8 mm stroke).
 
 cycle:
   period_s: 0.150            # = robot.cycle_s of the paper preset

@@ -1,6 +1,6 @@
 # contourd configuration for the virtual cell's static step test (paper 5.1), theta_x,
-# (tools/scenarios/step-theta-x.yaml): config/cell-contourd.yaml plus the commissioning test signal,
-# a 0.1 Hz square-wave set point at 50 % amplitude (6 deg = 50 % of the 12 deg range).
+# (tools/scenarios/step-theta-x.yaml): config/cell-contourd-paper.yaml plus the commissioning test
+# signal, a 0.1 Hz square-wave set point at 50 % amplitude (6 deg = 50 % of the 12 deg range).
 
 cycle:
   period_s: 0.150            # = robot.cycle_s of the paper preset

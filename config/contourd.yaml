@@ -83,7 +83,8 @@ control:
                                  # default: 0.75
     servo_lag_s: 0.0             # lag_source robot only: what the servos lag behind the planned
                                  # path the robot reports (no RAPID function reports it), s; 0 to
-                                 # 1. default: 0
+                                 # 1. A reading is placed where the planner stood this long
+                                 # before it. default: 0
     gain: 0.5                    # Of the error the commands in flight leave, corrected each
                                  # cycle (the step's own change is corrected whole); more than 0,
                                  # up to 1. default: 0.5
@@ -101,8 +102,9 @@ control:
     horizon_max_mm: 150.0        # Its most, mm; more than horizon_min_mm. default: 150
     horizon_growth_mm_s: 10.0    # Its growth while the measured errors stay free, mm/s; 0 or
                                  # more. default: 10
-    max_turn_deg: 10.0           # The fitted normal may turn at most this much over it, deg;
-                                 # more than 0, up to 45. default: 10
+    max_turn_deg: 10.0           # The normal may turn at most this much over it, at the fitted
+                                 # curvature or the sharpest seen since the start, deg; more than
+                                 # 0, up to 45. default: 10
     measured_free_scale: 1.5     # Measured errors up to this many times motion.*_max do not
                                  # slow the tool; 0 to 10, less than measured_stop_scale.
                                  # default: 1.5

@@ -8,6 +8,7 @@ add_library(contourd_control STATIC
   surface_fit.cpp
   command_chain.cpp
   lag_estimate.cpp
+  planner_track.cpp
   tool_predictor.cpp
   blind_horizon.cpp)
 contourd_room_headers(contourd_control control)

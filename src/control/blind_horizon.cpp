@@ -4,19 +4,30 @@
 #include <cmath>
 
 namespace contourd::control {
+namespace {
+constexpr double time_rounding_s = 1e-9;  ///< a lag of whole cycles ends on its last cycle
+}  // namespace
 
-double BlindHorizon::update(double error_ratio, double ahead_mm, double turn_deg_per_mm,
-                            double dt_s) {
-  if (!std::isfinite(error_ratio) || error_ratio > 1.0) {
-    const double shrunk = std::isfinite(error_ratio) ? ahead_mm / error_ratio : 0.0;
+double BlindHorizon::update(const HorizonInput& in, double dt_s) {
+  event_left_s_ -= dt_s;
+  if (!std::isfinite(in.error_ratio) || in.error_ratio > 1.0) {
+    if (event_left_s_ <= time_rounding_s) {
+      event_ahead_mm_ = in.ahead_mm;
+      event_left_s_ = std::isfinite(in.lag_s) ? std::max(in.lag_s, 0.0) : 0.0;
+    }
+    const double shrunk = std::isfinite(in.error_ratio) ? event_ahead_mm_ / in.error_ratio : 0.0;
     allowed_mm_ = std::min(allowed_mm_, shrunk);
   } else {
     allowed_mm_ += params_.horizon_growth_mm_s * dt_s;
   }
   allowed_mm_ = std::clamp(allowed_mm_, params_.horizon_min_mm, params_.horizon_max_mm);
-  if (turn_deg_per_mm > 0.0) {
-    return std::max(params_.horizon_min_mm,
-                    std::min(allowed_mm_, params_.max_turn_deg / turn_deg_per_mm));
+  if (std::isfinite(in.seen_deg_per_mm)) {
+    turn_seen_deg_per_mm_ = std::max(turn_seen_deg_per_mm_, in.seen_deg_per_mm);
+  }
+  const double turn =
+      std::max(turn_seen_deg_per_mm_, std::isfinite(in.turn_deg_per_mm) ? in.turn_deg_per_mm : 0.0);
+  if (turn > 0.0) {
+    return std::max(params_.horizon_min_mm, std::min(allowed_mm_, params_.max_turn_deg / turn));
   }
   return allowed_mm_;
 }

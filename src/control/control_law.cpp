@@ -189,8 +189,13 @@ double ControlLaw::predictive_step(const ControlInput& in, double speed_mm_s, do
   const double ratio = std::max({std::abs(m_dz) / (free * motion_.dz_max_mm),
                                  std::abs(m_x) / (free * motion_.theta_x_max_deg),
                                  std::abs(m_y) / (free * motion_.theta_y_max_deg)});
-  const double turn_per_mm = rad_to_deg(p.curvature_per_mm);
-  const double allowed_mm = horizon_.update(ratio, p.ahead_mm, turn_per_mm, period_s_);
+  HorizonInput h;
+  h.error_ratio = ratio;
+  h.ahead_mm = p.ahead_mm;
+  h.turn_deg_per_mm = rad_to_deg(p.curvature_per_mm);
+  h.seen_deg_per_mm = rad_to_deg(p.curvature_seen_per_mm);
+  h.lag_s = p.lag_s;
+  const double allowed_mm = horizon_.update(h, period_s_);
   const double blind_mm = speed_mm_s * (p.lag_s + period_s_);
   const double s_horizon = blind_mm > allowed_mm ? allowed_mm / blind_mm : 1.0;
   return s_predicted * s_horizon * s_measured;

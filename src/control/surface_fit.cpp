@@ -94,24 +94,27 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
   Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
   Vec4 atb = Vec4::Zero();
   Vec3 across_sum = Vec3::Zero();
+  double weight_sum = 0.0;
   for (std::size_t i = first; i < count_; ++i) {
     const SurfaceSample& smp = at(i);
     if (!in_window(smp)) continue;
     const Vec3 rel = smp.point_mm - from_mm;
     const double u = rel.dot(travel) / scale;
+    const double wt = smp.weight;
     Vec4 height_row(1.0, u, u * u, u * u * u);
     height_row.tail(3 - order).setZero();
-    ata += height_row * height_row.transpose();
-    atb += height_row * rel.dot(up);
+    ata += wt * height_row * height_row.transpose();
+    atb += wt * height_row * rel.dot(up);
     const double n_up = smp.normal.dot(up);
     if (n_up > min_normal_up) {
       // w dh/du = w (h1 + 2 h2 u + 3 h3 u^2), with dh/du = scale dh/ds = -scale (n.d) / (n.up)
       Vec4 slope_row(0.0, w, 2.0 * u * w, 3.0 * u * u * w);
       slope_row.tail(3 - order).setZero();
-      ata += slope_row * slope_row.transpose();
-      atb += slope_row * (w * -scale * smp.normal.dot(travel) / n_up);
+      ata += wt * slope_row * slope_row.transpose();
+      atb += wt * slope_row * (w * -scale * smp.normal.dot(travel) / n_up);
     }
-    across_sum += smp.normal - smp.normal.dot(travel) * travel - smp.normal.dot(up) * up;
+    across_sum += wt * (smp.normal - smp.normal.dot(travel) * travel - smp.normal.dot(up) * up);
+    weight_sum += wt;
   }
   for (int k = order + 1; k <= 3; ++k) ata(k, k) = 1.0;  // unused terms: 0, not singular
   const Vec4 x = ata.ldlt().solve(atb);
@@ -131,15 +134,18 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
     const Vec3 rel = smp.point_mm - from_mm;
     const double s = rel.dot(travel);
     const double r = rel.dot(up) - height(s);
-    residual_sq += r * r;
+    residual_sq += smp.weight * r * r;
     // The measured normal and the fitted one, both in the plane of travel and up.
     const double a_measured = std::atan2(-smp.normal.dot(travel), smp.normal.dot(up));
     const double a_fitted = std::atan(slope(s));
-    normal_error_sq += (a_measured - a_fitted) * (a_measured - a_fitted);
+    normal_error_sq += smp.weight * (a_measured - a_fitted) * (a_measured - a_fitted);
   }
-  const auto n = static_cast<double>(used);
-  out.rms_residual_mm = std::sqrt(residual_sq / n);
-  out.rms_normal_error_deg = rad_to_deg(std::sqrt(normal_error_sq / n));
+  // Weighted means (all weights zero: the samples say nothing, and the fit is refused below).
+  const double n = weight_sum;
+  out.rms_residual_mm =
+      n > 0.0 ? std::sqrt(residual_sq / n) : std::numeric_limits<double>::infinity();
+  out.rms_normal_error_deg = n > 0.0 ? rad_to_deg(std::sqrt(normal_error_sq / n))
+                                     : std::numeric_limits<double>::infinity();
   out.height_mm = height(ahead_mm);
   out.slope = slope(ahead_mm);
   // Curvature of the profile, the larger of its values at the newest sample and ahead.
@@ -149,11 +155,12 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
     const double h1 = slope(s);
     return std::abs(h2) / std::pow(1.0 + h1 * h1, 1.5);
   };
-  out.curvature_per_mm = std::max(curvature(s_max), curvature(ahead_mm));
+  out.curvature_newest_per_mm = curvature(s_max);
+  out.curvature_per_mm = std::max(out.curvature_newest_per_mm, curvature(ahead_mm));
   out.point_mm = from_mm + ahead_mm * travel + out.height_mm * up;
   // The normal of h(s) along the travel, tilted across it as the samples are on average.
   const Vec3 along = (up - out.slope * travel).normalized();
-  const Vec3 across = across_sum / n;
+  const Vec3 across = n > 0.0 ? Vec3(across_sum / n) : Vec3::Zero();
   out.normal = (along * std::sqrt(std::max(0.0, 1.0 - across.squaredNorm())) + across).normalized();
   if (out.rms_residual_mm > limits_.max_rms_residual_mm) {
     out.status = SurfaceFitStatus::poor_heights;

@@ -17,6 +17,16 @@ constexpr double min_axis_cos = 0.5;
 constexpr double lag_min_step_mm = 0.5;
 /// ... and within this of them (the fly-by zone cuts corners by less; more is not our path).
 constexpr double lag_max_miss_mm = 5.0;
+/// A reading up to this long after the newest path frame's time less servo_lag_s still takes its
+/// pose from the newest path frames, carried on (a reading follows its status by the sync delay).
+constexpr double track_ahead_s = 0.05;
+/// The time of the pose a reading was taken at is known to within about this (the servo is not a
+/// pure delay, the planner not uniform between path frames: turns at 19 deg/s left normals 0.3 deg
+/// off in the static steps) ...
+constexpr double pose_time_uncertainty_s = 0.02;
+/// ... against the plate's own scatter at rest (it rocks on the surface by about this): a sample
+/// taken while turning that fast counts 1 / (1 + (turn rate x uncertainty / scatter)^2).
+constexpr double reading_noise_deg = 0.2;
 
 SurfaceFitLimits fit_limits(const PredictionParams& p) {
   SurfaceFitLimits l;
@@ -61,6 +71,7 @@ void ToolPredictor::reset() {
   // The robot's look-ahead empties with its path (a stop, a new connection): its lag starts short
   // and is measured again.
   lag_.clear();
+  track_.clear();
   planner_t_s_ = -std::numeric_limits<double>::infinity();
   have_planned_ = false;
   planner_at_start_ = false;
@@ -87,6 +98,7 @@ void ToolPredictor::robot_target(std::uint32_t seq, const Vec3& tcp_mm, const Ma
 void ToolPredictor::robot_path(std::uint32_t seq, const Vec3& tcp_mm, const Mat3& rot, double t_s) {
   if (!chain_.started()) return;
   const ChainPose planned = pose_from_tcp(tcp_mm, rot, chain_.tool_dz_after(seq));
+  track_.add(planned, t_s);
   const bool moved = have_planned_ && pose_offset_mm(planned_, planned).norm() >= lag_min_step_mm;
   planned_ = planned;
   have_planned_ = true;
@@ -129,11 +141,20 @@ void ToolPredictor::observe(double dz_mm, double theta_x_deg, double theta_y_deg
   if (!std::isfinite(dz_mm) || !std::isfinite(theta_x_deg) || !std::isfinite(theta_y_deg)) return;
   const double lag = lag_s();
   if (!chain_.started() || lag < 0.0) return;
+  // Where the tool stood: from the path frames when the lag is the robot's (the planner's pose
+  // servo_lag_s ago, a cycle's extrapolation at most), else the commanded path one lag ago.
   ChainPose executed;
-  chain_.at(t_s - lag, executed);
+  double turn_deg_s = 0.0;
+  const bool tracked = params_.lag_source == LagSource::robot &&
+                       track_.at(t_s - params_.servo_lag_s, track_ahead_s, executed, turn_deg_s);
+  if (!tracked) chain_.at(t_s - lag, executed);
   SurfaceSample s;
   s.point_mm = executed.mid_mm + executed.rot * Vec3(0.0, 0.0, dz_mm);
   s.normal = executed.rot * plate_orientation(theta_x_deg, theta_y_deg) * Vec3(0.0, 0.0, -1.0);
+  // The pose is known to within pose_time_uncertainty_s: turning fast, the normal less so.
+  const double pose_error_deg = turn_deg_s * pose_time_uncertainty_s;
+  s.weight =
+      1.0 / (1.0 + (pose_error_deg / reading_noise_deg) * (pose_error_deg / reading_noise_deg));
   fit_.add(s);
   newest_ = s;
   have_sample_ = true;
@@ -180,6 +201,7 @@ ToolPrediction ToolPredictor::predict(const Vec3& step_tool_mm) const {
   out.rms_normal_error_deg = surface.rms_normal_error_deg;
   out.span_mm = surface.span_mm;
   out.curvature_per_mm = surface.curvature_per_mm;
+  out.curvature_seen_per_mm = surface.curvature_newest_per_mm;
   if (!surface.ok()) {
     out.status = PredictionStatus::fit_refused;
     return out;

@@ -1,7 +1,8 @@
 // The cell and the daemon agree without talking to each other: config/cell-contourd.yaml (the
-// daemon's config for the virtual cell) loads with the daemon's own loader and matches the
-// tool's sensors and the paper preset's timing, and the daemon's own IIO reader, pointed at the
-// cell's sysfs tree, reads back the joint positions the cell encoded.
+// daemon's config for the virtual cell) and config/cell-contourd-paper.yaml (the same with
+// prediction off) load with the daemon's own loader and match the tool's sensors and the paper
+// preset's timing, and the daemon's own IIO reader, pointed at the cell's sysfs tree, reads back
+// the joint positions the cell encoded.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -22,11 +23,35 @@
 namespace contourd::cell {
 namespace {
 
-config::Config cell_daemon_config() {
-  const config::LoadResult daemon =
-      config::load_file(test::source_path("config/cell-contourd.yaml"));
-  if (!daemon.ok()) ADD_FAILURE() << daemon.message();
+config::Config load_config(const char* file) {
+  const config::LoadResult daemon = config::load_file(test::source_path(file));
+  if (!daemon.ok()) ADD_FAILURE() << file << ": " << daemon.message();
   return daemon.ok() ? *daemon.config : config::Config{};
+}
+
+config::Config cell_daemon_config() { return load_config("config/cell-contourd.yaml"); }
+
+/// A configuration's text after its header comment (up to the first blank line).
+std::string body_of(const char* file) {
+  const std::string text = test::read_text(test::source_path(file));
+  const std::string body = text.substr(text.find("\n\n") + 2);
+  return body.substr(0, body.find_last_not_of('\n') + 1);
+}
+
+TEST(DaemonCompat, TheCellConfigIsThePapersWithThePredictiveModeOn) {
+  const config::Config c = cell_daemon_config();
+  const config::Config paper = load_config("config/cell-contourd-paper.yaml");
+  EXPECT_TRUE(c.prediction.enabled);
+  EXPECT_EQ(c.prediction.lag_source, control::LagSource::robot);
+  EXPECT_FALSE(paper.prediction.enabled);
+  // Line for line the paper's, with the prediction block added to the control section.
+  std::string text = body_of("config/cell-contourd.yaml");
+  const std::size_t from = text.find("  # The predictive mode");
+  const std::size_t to = text.find("\n  dz:\n");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  text.erase(from, to + 1 - from);
+  EXPECT_EQ(text, body_of("config/cell-contourd-paper.yaml"));
 }
 
 TEST(DaemonCompat, DaemonConfigForTheCellMatchesTheToolAndTheTiming) {
@@ -89,7 +114,9 @@ class ShippedModule : private ProgramOutput {
 // limits at the configuration's own cycle, for each shipped cell configuration.
 TEST(DaemonCompat, TheDaemonsClampsStayInsideTheModulesLimits) {
   const ShippedModule module;
-  for (const char* file : {"config/cell-contourd.yaml", "config/cell-contourd-fast.yaml"}) {
+  for (const char* file :
+       {"config/cell-contourd.yaml", "config/cell-contourd-paper.yaml",
+        "config/cell-contourd-fast.yaml", "config/cell-contourd-fast-predictive.yaml"}) {
     const config::LoadResult r = config::load_file(test::source_path(file));
     ASSERT_TRUE(r.ok()) << r.message();
     const config::Config& c = *r.config;
@@ -107,16 +134,25 @@ TEST(DaemonCompat, TheDaemonsClampsStayInsideTheModulesLimits) {
   }
 }
 
-TEST(DaemonCompat, StepTestConfigsAreTheCellConfigWithATestSignal) {
-  const config::Config base = cell_daemon_config();
+TEST(DaemonCompat, StepTestConfigsAreACellConfigWithATestSignal) {
   struct Step {
     const char* file;
     config::TestAxis axis;
     double amplitude;
+    const char* base;  ///< the configuration it adds the test signal to
   };
-  for (const Step& s : {Step{"config/cell-step-dz.yaml", config::TestAxis::dz, 4.0},
-                        Step{"config/cell-step-theta-x.yaml", config::TestAxis::theta_x, 6.0},
-                        Step{"config/cell-step-theta-y.yaml", config::TestAxis::theta_y, 6.0}}) {
+  const char* paper = "config/cell-contourd-paper.yaml";
+  for (const Step& s :
+       {Step{"config/cell-step-dz.yaml", config::TestAxis::dz, 4.0, paper},
+        Step{"config/cell-step-theta-x.yaml", config::TestAxis::theta_x, 6.0, paper},
+        Step{"config/cell-step-theta-y.yaml", config::TestAxis::theta_y, 6.0, paper},
+        Step{"config/cell-step-dz-predictive.yaml", config::TestAxis::dz, 4.0,
+             "config/cell-contourd.yaml"},
+        Step{"config/cell-step-theta-x-predictive.yaml", config::TestAxis::theta_x, 6.0,
+             "config/cell-contourd.yaml"},
+        Step{"config/cell-step-theta-y-predictive.yaml", config::TestAxis::theta_y, 6.0,
+             "config/cell-contourd.yaml"}}) {
+    const config::Config base = load_config(s.base);
     const config::LoadResult r = config::load_file(test::source_path(s.file));
     ASSERT_TRUE(r.ok()) << r.message();
     const config::Config& c = *r.config;
@@ -128,12 +164,11 @@ TEST(DaemonCompat, StepTestConfigsAreTheCellConfigWithATestSignal) {
     const double range =
         s.axis == config::TestAxis::dz ? tool.tool.stroke_mm : tool.tool.angle_range_deg;
     EXPECT_DOUBLE_EQ(s.amplitude, 0.5 * range) << s.file;
-    // Everything else as in cell-contourd.yaml: its text after the header comment.
-    const std::string base_text = test::read_text(test::source_path("config/cell-contourd.yaml"));
-    const std::string body = base_text.substr(base_text.find("\n\n") + 2);
+    // Everything else as in its base: the base's text after the header comment.
     const std::string text = test::read_text(test::source_path(s.file));
-    EXPECT_NE(text.find(body.substr(0, body.find_last_not_of('\n') + 1)), std::string::npos)
-        << s.file << " no longer contains config/cell-contourd.yaml";
+    EXPECT_NE(text.find(body_of(s.base)), std::string::npos)
+        << s.file << " no longer contains " << s.base;
+    EXPECT_EQ(c.prediction, base.prediction) << s.file;
     EXPECT_EQ(c.cycle.period_s, base.cycle.period_s);
     EXPECT_EQ(c.sync.source, base.sync.source);
     EXPECT_EQ(c.control.dz.P, base.control.dz.P);

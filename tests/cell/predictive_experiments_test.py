@@ -8,14 +8,17 @@ control section gives the figures and the goals it does not reach yet):
 - at a set 100 mm/s: kept too, and more than twice the paper's law's mean speed;
 - the fast preset (20 ms) at the 250 mm/s cap: kept, a mean of at least 0.9 x the set speed;
 - the two-wave object at 75 mm/s, where the paper's law leaves the range at the crests: in
-  contact, in range more of the time than the paper's law, and slowed well below the set speed
-  (the blind horizon it learns from its own errors);
+  contact, in range at least 99 % of the physics steps (the issue's goal), and slowed well below
+  the set speed (the blind horizon, which remembers the sharpest curvature it has seen);
 - the prediction really runs: the telemetry says `ok` in most cycles of a traverse;
 - its lag is the robot's, measured from the RAPID module's path frames (protocol v1.1), and
   agrees with the lag the cell's truth shows (within 5 %, at least 15 ms), on the paper's and
   the fast timing;
 - the static step of dz with prediction: below 5 % overshoot and 1 % secondary overshoot (the
-  paper's static test criterion);
+  paper's static test criterion); the steps of theta_x and theta_y: below 5 % overshoot and
+  faster than the paper's law (their secondary overshoot is the README's to report: it is the
+  size of the plate's rocking on the cell's surface, which a response that settles at its set
+  point crosses);
 - determinism: the same predictive run twice, one on a loaded machine, gives the same truth.
 
     predictive_experiments_test.py SOURCE_DIR BUILD_DIR
@@ -85,8 +88,9 @@ class PredictiveDynamicTests(unittest.TestCase):
         self.check_lag(s)
 
     def test_the_configurations_measure_the_lag_from_the_robot(self):
-        for name in ("cell-contourd-predictive.yaml", "cell-contourd-fast-predictive.yaml",
-                     "cell-step-dz-predictive.yaml"):
+        for name in ("cell-contourd.yaml", "cell-contourd-fast-predictive.yaml",
+                     "cell-step-dz-predictive.yaml", "cell-step-theta-x-predictive.yaml",
+                     "cell-step-theta-y-predictive.yaml"):
             with open(os.path.join(SOURCE, "config", name)) as f:
                 text = f.read()
             self.assertIn("lag_source: robot", text, name)
@@ -98,6 +102,7 @@ class PredictiveDynamicTests(unittest.TestCase):
         self.assertTrue(s["completed"], f"the traverse ended with {s['end']}: {s['end_text']}")
         self.assertEqual(s["contact_fraction"], 1.0)
         self.assertGreater(s["within_range_fraction"], paper["within_range_fraction"])
+        self.assertGreaterEqual(s["within_range_fraction"], 0.99)
         self.assertLess(s["mean_speed_mm_s"], 0.5 * s["set_speed_mm_s"],
                         "the blind horizon slows it on a surface it cannot predict far")
 
@@ -109,6 +114,20 @@ class PredictiveStepTests(unittest.TestCase):
         self.assertLess(s["overshoot_pct"], 5.0)
         self.assertLess(s["secondary_overshoot_pct"], 1.0)
         self.assertGreater(predicted_share(out), 0.5, "the prediction ran")
+
+    def check_angle_step(self, axis):
+        s, out = run(f"step-{axis}-predictive")
+        paper, _ = run(f"step-{axis}", f"step-{axis}-paper")
+        self.assertEqual(s["steps"], 4)
+        self.assertLess(s["overshoot_pct"], 5.0)
+        self.assertLess(s["rise_time_s"], paper["rise_time_s"])
+        self.assertGreater(predicted_share(out), 0.5, "the prediction ran")
+
+    def test_the_theta_x_step_with_prediction_overshoots_less_than_5_percent(self):
+        self.check_angle_step("theta-x")
+
+    def test_the_theta_y_step_with_prediction_overshoots_less_than_5_percent(self):
+        self.check_angle_step("theta-y")
 
 
 class PredictiveDeterminism(unittest.TestCase):

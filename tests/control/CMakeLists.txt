@@ -11,6 +11,7 @@ contourd_test(control_test
   lag_estimate_test.cpp
   tool_predictor_test.cpp
   blind_horizon_test.cpp
+  planner_track_test.cpp
   LIBS contourd_control)
 # Its own executable: it replaces malloc and friends to count heap calls.
 contourd_test(prediction_alloc_test prediction_alloc_test.cpp LIBS contourd_control contourd_fakes)

@@ -51,6 +51,30 @@ TEST(SurfaceFit, ATiltedPlaneIsPredictedExactlyAhead) {
   EXPECT_NEAR(p.span_mm, 60.0, 1e-9);
 }
 
+TEST(SurfaceFit, ASampleCountsByItsWeight) {
+  // A plane at height 0, and one more sample 2 mm above it with its normal tilted: at full
+  // weight it pulls the fit; at weight 1e-9 it does not (to within its weight); and the weighted
+  // means of the residuals count it by its weight too.
+  const Profile flat{[](double) { return 0.0; }, [](double) { return 0.0; }};
+  SurfaceFitLimits limits;
+  limits.max_rms_residual_mm = 10.0;
+  limits.max_rms_normal_error_deg = 90.0;
+  const auto fit_with = [&](double weight) {
+    SurfaceFit fit = sampled(flat, -30.0, 0.0, 2.0, limits);
+    SurfaceSample odd{Vec3(1.0, 0.0, 2.0), Vec3(-0.2, 0.0, 1.0).normalized(), weight};
+    fit.add(odd);
+    return fit.predict(Vec3::Zero(), along_x, up_z, 20.0);
+  };
+  const SurfacePrediction heavy = fit_with(1.0), light = fit_with(1e-9);
+  ASSERT_TRUE(heavy.ok()) << to_string(heavy.status);
+  ASSERT_TRUE(light.ok()) << to_string(light.status);
+  EXPECT_GT(std::abs(heavy.height_mm), 0.1);
+  EXPECT_NEAR(light.height_mm, 0.0, 1e-6);
+  EXPECT_NEAR(light.slope, 0.0, 1e-6);
+  EXPECT_NEAR(light.rms_residual_mm, 0.0, 1e-3);
+  EXPECT_GT(heavy.rms_residual_mm, 0.1);
+}
+
 TEST(SurfaceFit, AParabolaIsPredictedExactlyOverALongEnoughSpan) {
   // h = 0.004 x^2: curvature radius 125 mm, the height and the slope both change ahead.
   const Profile parabola{[](double x) { return 0.004 * x * x; },

@@ -162,6 +162,57 @@ TEST(ToolPredictor, MeasuresTheLagFromThePathFramesAndAddsTheServos) {
   EXPECT_LT(p.lag_s(), 0.0);
 }
 
+TEST(ToolPredictor, PlacesEachContactWhereThePathFramesSayTheToolStood) {
+  // The robot's look-ahead fills: its planner lags the commanded path by 0.1 s + 0.2 t, so no
+  // one lag places the contacts (the median of the lags measured runs behind a growing lag). The
+  // tool stands where the planner stood servo_lag_s before the reading: from the path frames,
+  // each contact is placed exactly, and the tilted plane is predicted exactly at the end of the
+  // commanded path.
+  PredictionParams params;
+  params.enabled = true;
+  params.lag_source = LagSource::robot;
+  params.servo_lag_s = 0.05;
+  const double a = deg_to_rad(5.0), dt = 0.1;
+  const auto commanded_x = [&](double t) { return std::max(t, 0.0) / dt * 10.0; };
+  const auto planner_x = [&](double t) { return commanded_x(t - (0.1 + 0.2 * t)); };
+  ToolPredictor p(params);
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  const int n = 16;
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * dt;
+    p.command_sent(static_cast<std::uint32_t>(k), ChainStep{10.0, 0, 0, 2.0, 0, 0, true}, t);
+    p.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5 - 2.0), down, t);
+    p.robot_path(static_cast<std::uint32_t>(k), Vec3(planner_x(t), 0, 5 - 2.0), down, t);
+    // From k = 3 on the planner has left the start (0.3 - 0.16 > 0) in both frames around the
+    // reading's pose: the track between them is the planner's, exactly.
+    if (k < 3) continue;
+    const double x_exec = planner_x(t + 0.01 - params.servo_lag_s);
+    p.observe(5.0 - x_exec * std::tan(a), 0.0, rad_to_deg(a), t + 0.01);
+  }
+  const ToolPrediction at_end = p.predict(Vec3::Zero());
+  ASSERT_TRUE(at_end.ok()) << to_string(at_end);
+  EXPECT_NEAR(at_end.dz_mm, 5.0 - 10.0 * n * std::tan(a), 1e-6);
+  EXPECT_NEAR(at_end.theta_y_deg, 5.0, 1e-6);
+  // The same run with the lag configured as the last one measured (a lag, not the track): the
+  // contacts taken while the lag grew are misplaced, and so is the prediction.
+  PredictionParams configured = params;
+  configured.lag_source = LagSource::configured;
+  configured.lag_s = p.lag_s();
+  ToolPredictor q(configured);
+  q.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * dt;
+    q.command_sent(static_cast<std::uint32_t>(k), ChainStep{10.0, 0, 0, 2.0, 0, 0, true}, t);
+    q.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5 - 2.0), down, t);
+    if (k < 3) continue;
+    const double x_exec = planner_x(t + 0.01 - params.servo_lag_s);
+    q.observe(5.0 - x_exec * std::tan(a), 0.0, rad_to_deg(a), t + 0.01);
+  }
+  const ToolPrediction by_lag = q.predict(Vec3::Zero());
+  ASSERT_TRUE(by_lag.ok()) << to_string(by_lag);
+  EXPECT_GT(std::abs(by_lag.dz_mm - (5.0 - 10.0 * n * std::tan(a))), 0.1);
+}
+
 TEST(ToolPredictor, SaysLagUnmeasuredWithoutPathFrames) {
   PredictionParams params;
   params.enabled = true;  // lag_source robot, the default

@@ -35,11 +35,12 @@ def preset_overrides(repo, preset):
 
 def daemon_base(repo, preset):
     """The daemon's configuration for the cell with this preset: config/cell-contourd-<preset>.yaml
-    where the cell has one, else config/cell-contourd.yaml with the preset's timing and limits."""
+    where the cell has one (paper: the paper's law, prediction off), else
+    config/cell-contourd-paper.yaml with the preset's timing and limits."""
     dedicated = os.path.join(repo, "config", f"cell-contourd-{preset}.yaml")
     if os.path.exists(dedicated):
         return dedicated, {}
-    return os.path.join(repo, "config", "cell-contourd.yaml"), preset_overrides(repo, preset)
+    return os.path.join(repo, "config", "cell-contourd-paper.yaml"), preset_overrides(repo, preset)
 
 
 def daemon_config(repo, preset, overrides):

@@ -15,7 +15,7 @@ PRESETS = ("paper", "fast", "egm")
 # for the preset's own, cell_rig.daemon_base). The predictive mode (issue 14) beside the paper's
 # law, with each socket timing: the report pairs "X" with "X, prediction".
 SWEEPS = (("paper", "paper", None), ("fast", "fast", None), ("egm", "egm", None),
-          ("paper, prediction", "paper", "cell-contourd-predictive.yaml"),
+          ("paper, prediction", "paper", "cell-contourd.yaml"),
           ("fast, prediction", "fast", "cell-contourd-fast-predictive.yaml"))
 WALL_TIME_SCENARIO_S = 30
 # Scenario time allowed per traverse, in multiples of length / set speed: the motion priority

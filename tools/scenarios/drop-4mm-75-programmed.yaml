@@ -13,4 +13,4 @@ preset: paper
 speed_mm_s: 75
 duration_s: 40
 seed: 1
-config: ../../config/cell-contourd.yaml
+config: ../../config/cell-contourd-paper.yaml

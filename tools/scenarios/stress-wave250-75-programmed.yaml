@@ -1,8 +1,8 @@
 # A harder object than the paper's dynamic test: two waves (250 mm) on the 500 mm object, so the
 # surface normal turns 0.36 deg per mm at the crests. Behind the paper's 800 ms lag the motion
 # priority must nearly stop the tool at every crest; with a simple P controller the joints reach
-# their limits there and at the second crest the shaft bottoms out (src/cell/README.md). For
-# tuning controllers, not for the demo.
+# their limits there and at the second crest the shaft bottoms out (src/cell/README.md). In the
+# demo beside the predictive mode (stress-wave250-75-predictive.yaml).
 surface:
   type: sine                 # 500 x 70 mm, 20 mm peak-to-peak (the paper's object),
   length_mm: 500             # two waves along it
@@ -17,4 +17,4 @@ preset: paper
 speed_mm_s: 75
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd.yaml
+config: ../../config/cell-contourd-paper.yaml

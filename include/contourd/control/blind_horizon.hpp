@@ -7,9 +7,15 @@
 //
 //   - it starts at start_mm after every reset (nothing is known about this surface yet);
 //   - a measured error beyond its free level (ratio r > 1) shrinks it at once to the distance
-//     ahead now divided by r, never below min_mm;
+//     ahead divided by r, never below min_mm. The distance is the one when this run of errors
+//     began: for one lag the errors come from commands sent before the first of them, which were
+//     that far ahead (the distance now has shrunk with the speed already, and dividing it again
+//     would shrink the horizon once per cycle for one cause);
 //   - while every error stays within its free level it grows by growth_mm_s, up to max_mm;
-//   - it never exceeds max_turn_deg divided by the fitted curvature (deg/mm).
+//   - it never exceeds max_turn_deg divided by the curvature (deg/mm): the larger of the fitted
+//     one now and the largest seen at a contact since the reset. The quadratic fit cannot see a
+//     curvature still to come; a surface that has curved that sharply once may again, and a
+//     curvature is seen only once the tool is on it, one lag after the commands that needed it.
 //
 // The motion priority then scales the speed so that speed x (lag + cycle) stays within it.
 // Pure computation, no allocation.
@@ -17,20 +23,37 @@
 
 namespace contourd::control {
 
+/// What one cycle of the predictive law knows for the horizon.
+struct HorizonInput {
+  double error_ratio = 0.0;      ///< the largest measured |error| over its free level
+  double ahead_mm = 0.0;         ///< the distance ahead now (ToolPrediction::ahead_mm)
+  double turn_deg_per_mm = 0.0;  ///< the fitted curvature, at the newest contact and ahead
+  double seen_deg_per_mm = 0.0;  ///< the fitted curvature at the newest contact
+  double lag_s = 0.0;            ///< the robot's lag in use
+};
+
 class BlindHorizon {
  public:
   explicit BlindHorizon(const PredictionParams& params) : params_(params) { reset(); }
 
-  void reset() { allowed_mm_ = params_.horizon_start_mm; }
-  /// One cycle of `dt_s`: `error_ratio` the largest measured |error| over its free level,
-  /// `ahead_mm` the distance ahead now, `turn_deg_per_mm` the fitted curvature. Returns the
-  /// horizon allowed for this cycle's command.
-  double update(double error_ratio, double ahead_mm, double turn_deg_per_mm, double dt_s);
+  void reset() {
+    allowed_mm_ = params_.horizon_start_mm;
+    turn_seen_deg_per_mm_ = 0.0;
+    event_ahead_mm_ = 0.0;
+    event_left_s_ = 0.0;
+  }
+  /// One cycle of `dt_s`. Returns the horizon allowed for this cycle's command.
+  double update(const HorizonInput& in, double dt_s);
+  /// The horizon learned from the errors (before the curvature's limit).
   double allowed_mm() const { return allowed_mm_; }
+  double turn_seen_deg_per_mm() const { return turn_seen_deg_per_mm_; }
 
  private:
   PredictionParams params_;
   double allowed_mm_ = 0.0;
+  double turn_seen_deg_per_mm_ = 0.0;  ///< the largest at a contact since the reset
+  double event_ahead_mm_ = 0.0;        ///< the distance ahead when the current run of errors began
+  double event_left_s_ = 0.0;          ///< how much longer errors count as that run's
 };
 
 }  // namespace contourd::control

@@ -63,7 +63,7 @@ struct PredictionParams {
   double horizon_min_mm = 10.0;       ///< never less (the tool keeps moving, slowly)
   double horizon_max_mm = 150.0;      ///< never more
   double horizon_growth_mm_s = 10.0;  ///< while the measured errors stay within their free level
-  double max_turn_deg = 10.0;         ///< the fitted normal may turn this much over it
+  double max_turn_deg = 10.0;  ///< the normal may turn this much over it (fitted or sharpest seen)
   // The measured errors (what the predictions of one lag ago left).
   double measured_free_scale = 1.5;  ///< up to this many times motion.*_max they do not slow
   double measured_stop_scale = 2.3;  ///< at this many times motion.*_max the tool stands still

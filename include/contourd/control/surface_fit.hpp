@@ -30,6 +30,8 @@ namespace contourd::control {
 struct SurfaceSample {
   Vec3 point_mm = Vec3::Zero();
   Vec3 normal = Vec3::UnitZ();
+  /// How much it counts in the fit (0 to 1): less when the pose it was taken at is uncertain.
+  double weight = 1.0;
 };
 
 struct SurfaceFitLimits {
@@ -69,6 +71,7 @@ struct SurfacePrediction {
   double rms_normal_error_deg = 0.0;
   double span_mm = 0.0;
   double curvature_per_mm = 0.0;  ///< |1/radius| of the profile, the most of newest and ahead
+  double curvature_newest_per_mm = 0.0;  ///< ... at the newest sample: what has been seen
   std::size_t samples = 0;
   bool ok() const { return status == SurfaceFitStatus::ok; }
 };

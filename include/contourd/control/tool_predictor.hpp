@@ -6,13 +6,18 @@
 //      status frames report. Its end is where this cycle's command starts from: the corrections
 //      still in flight are in it (Smith-predictor style), so the same error is not corrected
 //      again while the first correction is still queued.
-//   2. Contact samples: a reading taken at t was made with the robot at the commanded path's
-//      pose of t - L. There the plate pivot is at mid + R (0, 0, dz) and the surface normal
-//      (towards the tool) R Rx(theta_x) Ry(theta_y) (0, 0, -1), in the base frame. L is measured
-//      (lag_source robot): each path frame (protocol v1.1) says where the robot's path planner is;
-//      the commanded path was there L_path earlier (CommandChain::locate, LagEstimate's median);
-//      L = L_path + servo_lag_s, what the servos lag behind the planner (no robot reports it).
-//      Or L = lag_s as configured (lag_source configured).
+//   2. Contact samples: a reading taken at t was made with the tool where the robot's path
+//      planner stood at t - servo_lag_s (the servos lag behind it; no robot reports by how much),
+//      interpolated between the newest path frames (protocol v1.1; PlannerTrack). There the plate
+//      pivot is at mid + R (0, 0, dz) and the surface normal (towards the tool)
+//      R Rx(theta_x) Ry(theta_y) (0, 0, -1), in the base frame. A sample counts in the fit by how
+//      well its pose is known: the planner turning fast, its time's uncertainty matters. Without
+//      path frames around that time (lag_source configured, or right after a start): the
+//      commanded path's pose of t - L.
+//      The lag L is measured (lag_source robot): each path frame says where the planner is; the
+//      commanded path was there L_path earlier (CommandChain::locate, LagEstimate's median);
+//      L = L_path + servo_lag_s. Or L = lag_s as configured (lag_source configured). It sets the
+//      blind horizon's distance (speed x (L + cycle)).
 //   3. The surface ahead (SurfaceFit): a quadratic height profile along the travel, over the
 //      newest window_mm of the path, predicts the surface point P* and normal n* under the end of
 //      the commanded path plus this cycle's tangential step.
@@ -23,9 +28,9 @@
 //                  n_tool = R^T n*,  theta_y = asin(-n_tool.x),  theta_x = atan2(n_tool.y,
 //                  -n_tool.z)
 //
-// What it assumes: the lag changes slowly (the median of the newest 15 measurements follows it);
-// the surface is smooth over the window and the distance ahead (lag x speed); the robot executes
-// the commanded path (its servo follows it closely). It cannot see an edge or a step before the
+// What it assumes: the servos follow the planner a constant time behind (servo_lag_s); the
+// surface is smooth over the window and the distance ahead (lag x speed); the robot executes the
+// commanded path (its planner follows it closely). It cannot see an edge or a step before the
 // tool has touched it, nor a curvature that changes within the distance ahead. When it cannot
 // predict it says why (status) and the law falls back to the paper's. Pure computation, fixed size,
 // no allocation.
@@ -36,6 +41,7 @@
 #include "contourd/control/command_chain.hpp"
 #include "contourd/control/lag_estimate.hpp"
 #include "contourd/control/params.hpp"
+#include "contourd/control/planner_track.hpp"
 #include "contourd/control/surface_fit.hpp"
 
 namespace contourd::control {
@@ -66,8 +72,9 @@ struct ToolPrediction {
   double ahead_mm = 0.0;         ///< from the newest contact to the predicted point
   double rms_residual_mm = 0.0;  ///< the fit's quality (SurfacePrediction)
   double rms_normal_error_deg = 0.0;
-  double span_mm = 0.0;           ///< how much of the path the fit has seen
-  double curvature_per_mm = 0.0;  ///< the fitted profile's, newest contact and ahead
+  double span_mm = 0.0;                ///< how much of the path the fit has seen
+  double curvature_per_mm = 0.0;       ///< the fitted profile's, newest contact and ahead
+  double curvature_seen_per_mm = 0.0;  ///< ... at the newest contact
   bool ok() const { return status == PredictionStatus::ok; }
 };
 
@@ -106,6 +113,7 @@ class ToolPredictor {
   CommandChain chain_;
   SurfaceFit fit_;
   LagEstimate lag_;
+  PlannerTrack track_;  ///< the newest path frames: where the robot stood at a reading
   double planner_t_s_ = -std::numeric_limits<double>::infinity();  ///< where it was found last
   bool have_planned_ = false;
   ChainPose planned_;  ///< the previous path frame's

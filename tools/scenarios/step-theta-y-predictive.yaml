@@ -1,0 +1,20 @@
+# Static step test of the plate angle theta_y (paper 5.1) with the predictive mode (issue 14): as
+# step-theta-y.yaml, the commands aimed at what the tool will read once they have executed (the
+# corrections in flight subtracted, the lag measured from the robot's path frames).
+# The cell needs nothing special: the square wave is the daemon's commissioning test signal
+# (test_signal in config/cell-step-theta-y-predictive.yaml).
+surface:
+  type: grid                 # flat, 300 x 300 mm
+  dx_mm: 300
+  dy_mm: 300
+  z_mm: [[0, 0], [0, 0]]
+  start_mm: [157, 157]       # off the grid's vertices
+operator:
+  type: joystick
+  script: [[0, 0, 0, false]] # never enabled: no tangential motion
+mode: shared
+preset: paper
+speed_mm_s: 0
+duration_s: 25               # two and a half periods of the square wave
+seed: 1
+config: ../../config/cell-step-theta-y-predictive.yaml
