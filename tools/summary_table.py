@@ -32,6 +32,7 @@ COLUMNS = [
     ("overshoot %", "overshoot_pct", "{:.1f}", True),
     ("2nd os %", "secondary_overshoot_pct", "{:.1f}", True),
     ("rise s", "rise_time_s", "{:.2f}", True),
+    ("rocking %", "settled_rocking_pct", "{:.1f}", True),
     ("faults", "faults", "{}", False),
 ]
 

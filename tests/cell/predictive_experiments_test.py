@@ -5,7 +5,8 @@ control section gives the figures and the goals it does not reach yet):
 
 - the paper's object at a set 75 mm/s: contact, range and flatness kept at every physics step,
   a mean speed of at least 60 mm/s (the paper's law: about a third of the set speed);
-- at a set 100 mm/s: kept too, and more than twice the paper's law's mean speed;
+- at a set 100 mm/s: kept too, a mean speed of at least 80 mm/s, and more than twice the paper's
+  law's;
 - the fast preset (20 ms) at the 250 mm/s cap: kept, a mean of at least 0.9 x the set speed;
 - the two-wave object at 75 mm/s, where the paper's law leaves the range at the crests: in
   contact, in range at least 99 % of the physics steps (the issue's goal), and slowed well below
@@ -15,10 +16,10 @@ control section gives the figures and the goals it does not reach yet):
   agrees with the lag the cell's truth shows (within 5 %, at least 15 ms), on the paper's and
   the fast timing;
 - the static step of dz with prediction: below 5 % overshoot and 1 % secondary overshoot (the
-  paper's static test criterion); the steps of theta_x and theta_y: below 5 % overshoot and
-  faster than the paper's law (their secondary overshoot is the README's to report: it is the
-  size of the plate's rocking on the cell's surface, which a response that settles at its set
-  point crosses);
+  paper's static test criterion); the steps of theta_x and theta_y: below 5 % overshoot, faster
+  than the paper's law, and no secondary overshoot beyond the plate's rocking on the cell's
+  surface once settled (which a response that settles at its set point crosses, and which is
+  above 1 % of these steps);
 - determinism: the same predictive run twice, one on a loaded machine, gives the same truth.
 
     predictive_experiments_test.py SOURCE_DIR BUILD_DIR
@@ -77,8 +78,9 @@ class PredictiveDynamicTests(unittest.TestCase):
         self.assertGreaterEqual(s["mean_speed_mm_s"], 60.0)
         self.check_lag(s)
 
-    def test_100_mm_s_more_than_doubles_the_papers_speed(self):
+    def test_100_mm_s_holds_at_least_80_mm_s_and_doubles_the_papers_speed(self):
         s = self.check_kept("dynamic-100-predictive")
+        self.assertGreaterEqual(s["mean_speed_mm_s"], 80.0)
         paper, _ = run("dynamic-100-programmed", "dynamic-100-paper-beside-predictive")
         self.assertGreater(s["mean_speed_mm_s"], 2.0 * paper["mean_speed_mm_s"])
 
@@ -121,6 +123,9 @@ class PredictiveStepTests(unittest.TestCase):
         self.assertEqual(s["steps"], 4)
         self.assertLess(s["overshoot_pct"], 5.0)
         self.assertLess(s["rise_time_s"], paper["rise_time_s"])
+        # No secondary overshoot beyond the plate's own rocking once settled (summary.json
+        # settled_rocking_pct): the noise floor of this axis, above the 1 % of the paper's test.
+        self.assertLess(s["secondary_overshoot_pct"], s["settled_rocking_pct"])
         self.assertGreater(predicted_share(out), 0.5, "the prediction ran")
 
     def test_the_theta_x_step_with_prediction_overshoots_less_than_5_percent(self):

@@ -29,10 +29,16 @@ def setpoint_track(run, truth, axis):
     return track
 
 
+SETTLED_SHARE = 0.4  # of a half period: the end of each step, where it has settled
+
+
 def step_figures(track, truth, axis, half_period_s):
-    """Overshoot, secondary overshoot and 10-90 % rise time of each complete set-point step. The
-    overshoots come from the extremes of every physics step (truth.csv's min/max columns), the
-    rise time from the rows' samples."""
+    """Overshoot, secondary overshoot and 10-90 % rise time of each complete set-point step, and
+    the rocking once settled. The overshoots come from the extremes of every physics step
+    (truth.csv's min/max columns), the rise time from the rows' samples. The rocking is half the
+    widest spread of the axis within one row (one cycle) over the last SETTLED_SHARE of the step,
+    in % of the step: how far the plate moves about its mean while the set point holds still,
+    which any secondary overshoot of a response settled at its set point includes."""
     col = AXIS_COLUMNS[axis][0]
     lo_col, hi_col = AXIS_EXTREMES[axis]
     samples = [(float(r["t_s"]), float(r[col]), float(r[lo_col]), float(r[hi_col]))
@@ -61,8 +67,11 @@ def step_figures(track, truth, axis, half_period_s):
         low_i = min(range(len(after)), key=lambda i: after[i][2])
         second = max((x[3] for x in after[low_i + 1:]), default=1.0)
         secondary = (second - 1.0) * 100.0 if after[low_i][2] < 1.0 else 0.0
+        settled_from = t_end - t0 - SETTLED_SHARE * half_period_s
+        rocking = max((0.5 * (hi - lo) for t, _, lo, hi in r if t >= settled_from), default=0.0)
         results.append({
             "overshoot_pct": max(0.0, (r[peak_i][3] - 1.0) * 100.0),
+            "settled_rocking_pct": rocking * 100.0,
             "secondary_overshoot_pct": max(0.0, secondary),
             "rise_time_s": (t90 - t10) if t10 is not None and t90 is not None else None,
         })
@@ -180,4 +189,6 @@ def summarize(scenario, run, truth, verdict, test_axis, test_frequency_hz, clock
         s["secondary_overshoot_pct"] = round(
             max((x["secondary_overshoot_pct"] for x in figures), default=0.0), 2)
         s["rise_time_s"] = round(sum(rises) / len(rises), 3) if rises else None
+        s["settled_rocking_pct"] = round(
+            max((x["settled_rocking_pct"] for x in figures), default=0.0), 2)
     return s
