@@ -28,7 +28,7 @@ control:
     horizon_min_mm: 10.0
     horizon_max_mm: 150.0
     horizon_growth_mm_s: 14.0
-    max_turn_deg: 10.0
+    max_turn_deg: 9.0
     measured_free_scale: 1.5
     measured_stop_scale: 2.3
   dz:

@@ -279,6 +279,20 @@ class GoalsTest(unittest.TestCase):
                       rows[1]["reason"])
         self.assertEqual(rows[0]["reason"], "")
 
+class KeptThroughTest(unittest.TestCase):
+    """The highest set speed up to which every speed run was kept: a lost one ends it, however
+    high a kept one above it."""
+
+    def test_a_lost_speed_ends_it_and_unconfigurable_ones_do_not_count(self):
+        def rows(*results):
+            return [{"speed_mm_s": 25 * (i + 1), "result": r} for i, r in enumerate(results)]
+        self.assertEqual(sweep.kept_through(rows("kept", "kept", "lost", "kept")), 50)
+        self.assertEqual(sweep.kept_through(rows("kept", "kept", "kept", "not configurable")), 75)
+        self.assertEqual(sweep.kept_through(rows("lost", "kept")), 0)
+        self.assertEqual(sweep.kept_through(list(reversed(rows("kept", "lost")))), 25)
+        self.assertEqual(sweep.kept_through([]), 0)
+
+
 class PredictionSideBySideTest(unittest.TestCase):
     """The sweep's report sets each timing's paper's law and predictive mode side by side."""
 

@@ -293,8 +293,11 @@ def _sweep(p):
                         "highest set speed kept, prediction"),
                        [(off, top(off), top(on)) for off, on in pairs]) + "\n\n"
     for preset, s in p["presets"].items():
+        through = s.get("kept_through_mm_s")
         text += (f"**{preset}** (daemon configured from `{s['daemon_config_base']}`): highest "
-                 f"set speed with contact and range kept: **{s['highest_kept_mm_s']} mm/s**\n\n")
+                 f"set speed with contact and range kept: **{s['highest_kept_mm_s']} mm/s**"
+                 + (f", every set speed kept up to **{through} mm/s**" if through is not None
+                    else "") + "\n\n")
         rows = [(r["speed_mm_s"], r["result"], r.get("contact_fraction", ""),
                  r.get("within_range_fraction", ""), r.get("mean_speed_mm_s", ""),
                  r.get("distance_mm", ""), r.get("faults", ""),
@@ -498,6 +501,9 @@ def summary_rows(r):
         for preset, v in sw["presets"].items():
             rows.append((f"speed sweep, {preset} preset: highest set speed kept",
                          f"{v['highest_kept_mm_s']} mm/s"))
+            if v.get("kept_through_mm_s") is not None:
+                rows.append((f"speed sweep, {preset} preset: every set speed kept up to",
+                             f"{v['kept_through_mm_s']} mm/s"))
         for wt in sw["wall_time"]:
             if wt["status"] == "ok":
                 rows.append((f"lockstep scenario, {wt['preset']}: simulated / wall",

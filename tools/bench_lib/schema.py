@@ -120,6 +120,8 @@ def _part_ok(doc, part, statuses):
     elif part == "speed_sweep":
         for preset in _get(doc, f"{p}.presets"):
             _number(doc, f"{p}.presets.{preset}.highest_kept_mm_s")
+            if "kept_through_mm_s" in _get(doc, f"{p}.presets.{preset}"):
+                _number(doc, f"{p}.presets.{preset}.kept_through_mm_s")
         _get(doc, f"{p}.wall_time")
     elif part == "profile":
         _number(doc, f"{p}.syscalls_per_cycle")

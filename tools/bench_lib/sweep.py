@@ -21,6 +21,19 @@ WALL_TIME_SCENARIO_S = 30
 # Scenario time allowed per traverse, in multiples of length / set speed: the motion priority
 # can hold the mean speed at a third of the set speed or less.
 TIME_ALLOWANCE = 4
+def kept_through(rows):
+    """The highest set speed up to which every speed run was kept (0 if the lowest was not): the
+    highest kept alone can sit above a speed that was lost."""
+    through = 0
+    for r in sorted(rows, key=lambda r: r["speed_mm_s"]):
+        if r["result"] == "not configurable":
+            continue
+        if r["result"] != "kept":
+            break
+        through = r["speed_mm_s"]
+    return through
+
+
 CRITERION = ("summary.json contact_fraction == 1 and within_range_fraction == 1 (over every "
              "physics step), and completed (the plate reached the far end of the object)")
 
@@ -182,7 +195,8 @@ def measure(log, repo, build_dir, workdir, quick):
                 failures = failures + 1 if row["result"] != "kept" else 0
                 rows.append(row)
         kept = [r["speed_mm_s"] for r in rows if r["result"] == "kept"]
-        presets[name] = {"highest_kept_mm_s": max(kept) if kept else 0, "speeds": rows,
+        presets[name] = {"highest_kept_mm_s": max(kept) if kept else 0,
+                         "kept_through_mm_s": kept_through(rows), "speeds": rows,
                          "preset": preset,
                          "daemon_config_base": os.path.relpath(
                              _config_base(repo, preset, config)[0], repo)}
