@@ -40,9 +40,25 @@ struct Reader {
     return DecodeError::none;
   }
 
+  /// A length as libprotobuf 3.21 reads it (ReadSize): at most 5 bytes, the fifth below 8 (a
+  /// size below 2 GiB), and no more than INT_MAX less its 16 slop bytes; anything else is
+  /// malformed, however little it encodes (an over-long 0 included).
+  DecodeError read_size(std::uint64_t& n) {
+    constexpr std::uint64_t max_size = 0x7FFFFFFFu - 16u;
+    n = 0;
+    for (int i = 0; i < 5; ++i) {
+      if (at == bytes.size()) return DecodeError::truncated;
+      const auto b = static_cast<std::uint8_t>(bytes[at++]);
+      if (i == 4 && b >= 8) return DecodeError::malformed;
+      n |= static_cast<std::uint64_t>(b & 0x7Fu) << (7 * i);
+      if ((b & 0x80u) == 0) return n > max_size ? DecodeError::malformed : DecodeError::none;
+    }
+    return DecodeError::malformed;  // not reached: a fifth byte below 8 ends the size
+  }
+
   DecodeError read_length(std::span<const std::byte>& inner) {
     std::uint64_t n = 0;
-    if (const auto e = read_varint(n); e != DecodeError::none) return e;
+    if (const auto e = read_size(n); e != DecodeError::none) return e;
     if (n > bytes.size() - at) return DecodeError::truncated;
     inner = bytes.subspan(at, static_cast<std::size_t>(n));
     at += static_cast<std::size_t>(n);
