@@ -241,6 +241,15 @@ telemetry:
                              # drops and counts; 16 to 1048576. default: 4096
   log_level: info            # trace | debug | info | warn | error. default: info
 
+hmi:
+  listen: 127.0.0.1:8080     # The operator's web page (src/hmi/README.md): ADDRESS:PORT, an IPv4
+                             # address, localhost or [IPv6]; port 0 takes any free port (the URL
+                             # is logged); "" = no HMI. 0.0.0.0 opens it to the plant network: only
+                             # where the integrator allows it. default: 127.0.0.1:8080
+  token_file: ""             # A file holding the token that the page's actions (reset, stop,
+                             # reload) require; "" = a read-only page. Keep it readable by the
+                             # daemon only (0600). default: ""
+
 safety:
   max_step_mm: 20.0          # Per-cycle translation clamp applied before encoding, mm; more
                              # than 0, up to 100. default: 20

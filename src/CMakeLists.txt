@@ -11,6 +11,7 @@ add_subdirectory(safety)
 add_subdirectory(io)
 add_subdirectory(config)
 add_subdirectory(runtime)
+add_subdirectory(hmi)
 add_subdirectory(daemon)
 # The virtual cell (src/cell/README.md): built unless CONTOURD_BUILD_CELL is OFF.
 if(CONTOURD_BUILD_CELL)

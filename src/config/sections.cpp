@@ -2,6 +2,7 @@
 
 #include "contourd/control/surface_fit.hpp"
 
+#include <boost/asio/ip/address.hpp>
 #include <cmath>
 #include <string>
 
@@ -447,6 +448,67 @@ void read_telemetry(MapReader& top, TelemetryConfig& t) {
   m.finish();
 }
 
+/// "host:port": host an IPv4 literal, "localhost" or a bracketed IPv6 literal ("[::1]:8080").
+bool parse_listen(std::string_view text, HmiConfig& h, std::string& why) {
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string_view::npos || colon + 1 == text.size()) {
+    why = "has no port";
+    return false;
+  }
+  std::string_view host = text.substr(0, colon);
+  const std::string_view port = text.substr(colon + 1);
+  int p = 0;
+  for (const char c : port) {
+    if (c < '0' || c > '9' || p > 65535) {
+      why = "the port is not a number from 0 to 65535";
+      return false;
+    }
+    p = p * 10 + (c - '0');
+  }
+  if (p > 65535) {
+    why = "the port is beyond 65535";
+    return false;
+  }
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+    boost::system::error_code ec;
+    boost::asio::ip::make_address_v6(std::string(host), ec);
+    if (ec) {
+      why = "the host in brackets is not an IPv6 address";
+      return false;
+    }
+  } else if (host != "localhost") {
+    boost::system::error_code ec;
+    boost::asio::ip::make_address_v4(std::string(host), ec);
+    if (ec) {
+      why = "the host is not an IPv4 address or localhost (IPv6: in brackets, [::1]:8080)";
+      return false;
+    }
+  }
+  h.address = host == "localhost" ? "127.0.0.1" : std::string(host);
+  h.port = p;
+  return true;
+}
+
+void read_hmi(MapReader& top, HmiConfig& h) {
+  MapReader m = top.child("hmi", Need::optional);
+  std::string listen = h.address + ":" + std::to_string(h.port);
+  const Field field = m.text("listen", listen, Need::optional, /*allow_empty=*/true);
+  if (field.present && field.valid) {
+    std::string why;
+    if (listen.empty()) {
+      h.enabled = false;
+    } else if (!parse_listen(listen, h, why)) {
+      m.diagnostics().add(field.mark, field.path,
+                          "'" + yaml::shorten(yaml::printable(listen)) + "': " + why +
+                              "; allowed: \"\" (no HMI) or ADDRESS:PORT, e.g. 127.0.0.1:8080 "
+                              "(port 0: any free port)");
+    }
+  }
+  m.text("token_file", h.token_file, Need::optional, /*allow_empty=*/true);
+  m.finish();
+}
+
 void read_box(MapReader& m, std::string_view key, std::array<double, 2>& out) {
   Field field;
   const auto node = m.node(key, Need::optional, field);
@@ -517,6 +579,7 @@ void read_config(MapReader& top, Config& out) {
   read_robot(top, out.robot);
   read_sync(top, period, out.sync);
   read_telemetry(top, out.telemetry);
+  read_hmi(top, out.hmi);
   read_safety(top, out.safety);
   read_realtime(top, out.realtime);
   const Reference amplitude = read_test_signal(top, out.test_signal);

@@ -6,14 +6,19 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 
 #include "contourd/config/loader.hpp"
+#include "contourd/hmi/feed.hpp"
+#include "contourd/hmi/server.hpp"
+#include "contourd/hmi/settings_board.hpp"
 #include "contourd/runtime/cycle.hpp"
 #include "contourd/runtime/realtime.hpp"
 #include "contourd/runtime/telemetry_writer.hpp"
 #include "devices.hpp"
+#include "hmi_actions.hpp"
 #include "options.hpp"
 #include "signals.hpp"
 
@@ -48,12 +53,26 @@ int run(const daemon::Options& opt) {
     return daemon::exit_fatal;
   }
 
+  // The HMI's token first: a bad token file stops the start before any thread runs.
+  std::string hmi_token;
+  if (cfg.hmi.enabled && !cfg.hmi.token_file.empty()) {
+    try {
+      hmi_token = hmi::read_token_file(cfg.hmi.token_file);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return daemon::exit_fatal;
+    }
+  }
+
   runtime::TelemetryChannel telemetry(cfg.telemetry.queue_capacity);
+  hmi::Feed hmi_feed;  // fed by the logger thread, read by the HMI's
+  hmi::SettingsBoard hmi_settings(cfg.control);
   std::unique_ptr<runtime::TelemetryWriter> writer;
   try {
     writer = std::make_unique<runtime::TelemetryWriter>(
         telemetry, cfg.telemetry.csv_path,
-        runtime::TelemetryWriter::idle_sleep_for(cfg.telemetry.queue_capacity, cfg.cycle.period_s));
+        runtime::TelemetryWriter::idle_sleep_for(cfg.telemetry.queue_capacity, cfg.cycle.period_s),
+        &hmi_feed);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return daemon::exit_fatal;
@@ -61,7 +80,31 @@ int run(const daemon::Options& opt) {
 
   runtime::CycleInputs inputs;
   runtime::Cycle cycle(cfg, dev.for_cycle(), telemetry, inputs, opt.dry_run);
-  daemon::SignalThread signals(opt.config_path, cfg, inputs, telemetry);
+  daemon::SignalThread signals(opt.config_path, cfg, inputs, telemetry, hmi_settings);
+
+  // Started before the cycle thread turns real-time, so that its thread keeps normal priority.
+  daemon::HmiActions hmi_actions(inputs);
+  std::unique_ptr<hmi::Server> hmi_server;
+  if (cfg.hmi.enabled) {
+    hmi::ServerOptions o;
+    o.address = cfg.hmi.address;
+    o.port = static_cast<std::uint16_t>(cfg.hmi.port);
+    o.token = hmi_token;
+    o.version = CONTOURD_VERSION;
+    o.dry_run = opt.dry_run;
+    o.period_ms = cfg.cycle.period_s * 1e3;
+    // Long enough for a few cycles plus the logger's wake-up (100 ms at most).
+    o.action_timeout_s = std::max(3.0, 5 * cfg.cycle.period_s + 0.5);
+    try {
+      hmi_server = std::make_unique<hmi::Server>(o, hmi_feed, hmi_settings, hmi_actions);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return daemon::exit_fatal;
+    }
+    spdlog::info("HMI at {} ({})", hmi_server->url(),
+                 hmi_token.empty() ? "read-only: no hmi.token_file"
+                                   : "actions need the token of " + cfg.hmi.token_file);
+  }
 
   const runtime::RealtimeReport rt = runtime::apply_realtime(cfg.realtime);
   for (const std::string& w : rt.warnings) spdlog::warn("{}", w);

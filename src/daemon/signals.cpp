@@ -35,11 +35,13 @@ void block_signals() {
 }
 
 SignalThread::SignalThread(std::string config_path, const config::Config& running,
-                           runtime::CycleInputs& inputs, runtime::TelemetryChannel& telemetry)
+                           runtime::CycleInputs& inputs, runtime::TelemetryChannel& telemetry,
+                           hmi::SettingsBoard& settings)
     : config_path_(std::move(config_path)),
       running_(running),
       inputs_(inputs),
       telemetry_(telemetry),
+      settings_(settings),
       thread_([this] { run(); }) {}
 
 SignalThread::~SignalThread() {
@@ -96,13 +98,17 @@ void SignalThread::reload() {
   if (!result.ok()) {
     spdlog::error("SIGHUP: {} is invalid; keeping the running settings:\n{}", config_path_,
                   result.message());
+    settings_.reload_refused(config_path_ + " is invalid; the running settings are kept:\n" +
+                             result.message());
     return;
   }
   const config::Config& next = *result.config;
   // control.* and motion.* change at run time (a new mode through `ready`, stick in neutral);
   // everything else needs a restart, and saying so beats silently ignoring an edit.
   const std::string restart = sections_needing_restart(running_, next);
+  std::string outcome = "gains and motion reloaded from " + config_path_;
   if (!restart.empty()) {
+    outcome += "; changes to " + restart + " take effect on restart";
     spdlog::warn(
         "SIGHUP: {}: changes to {} take effect on restart; only control.* and motion.* "
         "are reloaded",
@@ -117,6 +123,7 @@ void SignalThread::reload() {
   running_.motion = next.motion;
   spdlog::info("SIGHUP: gains and motion reloaded from {}; applied at the next cycle boundary",
                config_path_);
+  settings_.reload_accepted(next.control, outcome);
 }
 
 }  // namespace contourd::daemon

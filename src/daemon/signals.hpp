@@ -1,12 +1,13 @@
 #pragma once
 // Signal handling on a thread of its own (sigtimedwait on signals blocked everywhere else), so
-// that the cycle sees only lock-free flags: SIGINT/SIGTERM stop, SIGHUP reloads the gains,
-// SIGUSR1 requests a fault reset.
+// that the cycle sees only lock-free flags: SIGINT/SIGTERM stop, SIGHUP reloads the gains (reported
+// on the HMI's settings board), SIGUSR1 requests a fault reset.
 #include <atomic>
 #include <string>
 #include <thread>
 
 #include "contourd/config/config.hpp"
+#include "contourd/hmi/settings_board.hpp"
 #include "contourd/runtime/cycle.hpp"
 
 namespace contourd::daemon {
@@ -16,8 +17,9 @@ void block_signals();
 
 class SignalThread {
  public:
+  /// Reloads are reported on `settings` (the page shows them).
   SignalThread(std::string config_path, const config::Config& running, runtime::CycleInputs& inputs,
-               runtime::TelemetryChannel& telemetry);
+               runtime::TelemetryChannel& telemetry, hmi::SettingsBoard& settings);
   ~SignalThread();
   SignalThread(const SignalThread&) = delete;
   SignalThread& operator=(const SignalThread&) = delete;
@@ -30,6 +32,7 @@ class SignalThread {
   config::Config running_;
   runtime::CycleInputs& inputs_;
   runtime::TelemetryChannel& telemetry_;
+  hmi::SettingsBoard& settings_;
   std::atomic<bool> quit_{false};
   std::thread thread_;
 };

@@ -60,6 +60,9 @@ void Cycle::run_once() {
   wait_sync_delay(t);
   read_inputs(t);
   t.fault = faults_.check(t.sync, t.sensors, t.joystick, machine_.state(), t.t_read);
+  // The operator's software stop is a fault like any other: latched, STOP sent, reset needed.
+  t.stop_requested = inputs_.operator_stop.exchange(false);
+  if (t.stop_requested && t.fault == Fault::none) t.fault = Fault::operator_stop;
   decide(t);
   compute(t);
   limit(t);
@@ -208,6 +211,7 @@ void Cycle::decide(Trace& t) {
   joystick_generation_ = t.joystick.generation;
   obs.mode_changed = t.mode_changed;
   obs.reset_request = inputs_.reset_request.exchange(false) || reset_button_edge;
+  t.reset_requested = obs.reset_request;
   obs.fault = t.fault;
   t.decision = machine_.step(obs);
   if (t.decision.reset_controllers) {
@@ -324,6 +328,12 @@ void Cycle::record(const Trace& t) {
   rec.overrun = t.overrun;
   rec.workspace_limit = t.workspace_held;
   rec.fault = t.decision.fault;
+  rec.fault_now = t.fault;
+  rec.neutral = t.neutral;
+  rec.reset_requested = t.reset_requested;
+  rec.stop_requested = t.stop_requested;
+  rec.link_connected = t.link_connected;
+  rec.set_speed_mm_s = t.output.v_mm_s.norm();
   rec.prediction = control::to_string(t.prediction);
   rec.pred_dz_mm = t.prediction.dz_mm;
   rec.pred_theta_x_deg = t.prediction.theta_x_deg;

@@ -49,6 +49,8 @@ const char* to_string(Fault f) {
       return "tracking_lost";
     case Fault::messages_lost:
       return "messages_lost";
+    case Fault::operator_stop:
+      return "operator_stop";
   }
   return "unknown";
 }

@@ -29,8 +29,8 @@ std::chrono::nanoseconds TelemetryWriter::idle_sleep_for(std::size_t queue_capac
 }
 
 TelemetryWriter::TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path,
-                                 std::chrono::nanoseconds idle_sleep)
-    : channel_(channel), csv_path_(csv_path), idle_sleep_(idle_sleep) {
+                                 std::chrono::nanoseconds idle_sleep, TelemetryTap* tap)
+    : channel_(channel), csv_path_(csv_path), idle_sleep_(idle_sleep), tap_(tap) {
   if (!csv_path.empty()) {
     csv_ = std::fopen(csv_path.c_str(), "w");
     if (csv_ == nullptr) {
@@ -117,6 +117,7 @@ bool TelemetryWriter::drain() {
   for (int n = 0; n < 512 && channel_.pop(r); ++n) {
     any = true;
     write_row(r);
+    if (tap_ != nullptr) tap_->record(r);
   }
   return any;
 }

@@ -120,11 +120,11 @@ TEST(ConfigLoaderErrors, UnknownKeyListsTheAllowedKeys) {
             "tracking_time_s");
   EXPECT_EQ(errors_of(minimal_plus("sensor: {}\n")),
             "t.yaml:19:1: sensor: unknown key; allowed keys: cycle, control, motion, joystick, "
-            "sensors, robot, sync, telemetry, safety, realtime, test_signal");
+            "sensors, robot, sync, telemetry, hmi, safety, realtime, test_signal");
 }
 
 TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
-  // One stray key `zz` in each of the 24 maps of a file that is otherwise complete and valid:
+  // One stray key `zz` in each of the 25 maps of a file that is otherwise complete and valid:
   // after every line that opens a map ("name:" alone), a `zz: 1` one level deeper.
   std::ifstream in(data_dir + "/all_keys.yaml");
   ASSERT_TRUE(in.good());
@@ -164,6 +164,7 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
       "sync.zz",
       "sync.gpio.zz",
       "telemetry.zz",
+      "hmi.zz",
       "safety.zz",
       "realtime.zz",
       "test_signal.zz",
@@ -475,6 +476,24 @@ TEST(ConfigLoaderErrors, NeverAPartialConfig) {
   }
   // And the same file without the error does give one.
   EXPECT_TRUE(load_string(minimal_plus("realtime: {cpu: 0}\n"), "t.yaml").ok());
+}
+
+TEST(ConfigLoaderErrors, HmiListen) {
+  const std::string allowed =
+      "; allowed: \"\" (no HMI) or ADDRESS:PORT, e.g. 127.0.0.1:8080 (port 0: any free port)";
+  EXPECT_EQ(errors_of(minimal_plus("hmi:\n  listen: 127.0.0.1\n")),
+            "t.yaml:20:11: hmi.listen: '127.0.0.1': has no port" + allowed);
+  EXPECT_EQ(errors_of(minimal_plus("hmi:\n  listen: 127.0.0.1:70000\n")),
+            "t.yaml:20:11: hmi.listen: '127.0.0.1:70000': the port is beyond 65535" + allowed);
+  EXPECT_EQ(errors_of(minimal_plus("hmi:\n  listen: cellpc:8080\n")),
+            "t.yaml:20:11: hmi.listen: 'cellpc:8080': the host is not an IPv4 address or "
+            "localhost (IPv6: in brackets, [::1]:8080)" +
+                allowed);
+  EXPECT_EQ(
+      errors_of(minimal_plus("hmi:\n  listen: \"[::g]:1\"\n")),
+      "t.yaml:20:11: hmi.listen: '[::g]:1': the host in brackets is not an IPv6 address" + allowed);
+  EXPECT_EQ(errors_of(minimal_plus("hmi:\n  token: x\n")).rfind("t.yaml:20:3: hmi.token: ", 0), 0u)
+      << errors_of(minimal_plus("hmi:\n  token: x\n"));
 }
 
 }  // namespace

@@ -112,8 +112,8 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  // 11 sections, 2 subsections (control.prediction, robot.egm) and 125 keys
-  EXPECT_EQ(all.size(), 138u);
+  // 12 sections, 2 subsections (control.prediction, robot.egm) and 127 keys
+  EXPECT_EQ(all.size(), 141u);
 }
 
 TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
@@ -258,6 +258,10 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_EQ(c.telemetry.csv_path, "/tmp/run.csv");
   EXPECT_EQ(c.telemetry.queue_capacity, 1024u);
   EXPECT_EQ(c.telemetry.log_level, "debug");
+  EXPECT_TRUE(c.hmi.enabled);
+  EXPECT_EQ(c.hmi.address, "::1");
+  EXPECT_EQ(c.hmi.port, 9090);
+  EXPECT_EQ(c.hmi.token_file, "/etc/contourd/hmi.token");
 
   EXPECT_DOUBLE_EQ(c.safety.max_step_mm, 5.0);
   EXPECT_DOUBLE_EQ(c.safety.max_rotation_step_deg, 1.5);
@@ -344,6 +348,7 @@ TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   EXPECT_EQ(c.telemetry.csv_path, "contourd.csv");
   EXPECT_EQ(c.telemetry.queue_capacity, 4096u);
   EXPECT_EQ(c.telemetry.log_level, "info");
+  EXPECT_EQ(c.hmi, HmiConfig{});  // on, 127.0.0.1:8080, read-only
   EXPECT_DOUBLE_EQ(c.safety.max_step_mm, 20.0);
   EXPECT_DOUBLE_EQ(c.safety.max_rotation_step_deg, 3.0);
   EXPECT_EQ(c.safety.workspace_x_mm, (std::array<double, 2>{-1000.0, 1000.0}));
@@ -372,6 +377,21 @@ TEST(ConfigLoaderValues, ValueSpellings) {
   EXPECT_DOUBLE_EQ(r.config->safety.max_step_mm, 15.0);
   EXPECT_EQ(r.config->telemetry.csv_path, "");
   EXPECT_EQ(r.config->joystick.device, "Extreme 3D");
+}
+
+TEST(ConfigLoaderValues, HmiListen) {
+  const auto listen = [](const std::string& value) {
+    return load_ok_text(test::minimal_plus("hmi:\n  listen: " + value + "\n")).hmi;
+  };
+  const HmiConfig off = listen("\"\"");
+  EXPECT_FALSE(off.enabled);
+  const HmiConfig any = listen("0.0.0.0:0");
+  EXPECT_TRUE(any.enabled);
+  EXPECT_EQ(any.address, "0.0.0.0");
+  EXPECT_EQ(any.port, 0);
+  EXPECT_EQ(listen("localhost:8081").address, "127.0.0.1");
+  EXPECT_EQ(listen("localhost:8081").port, 8081);
+  EXPECT_EQ(listen("\"[fe80::1]:80\"").address, "fe80::1");
 }
 
 }  // namespace

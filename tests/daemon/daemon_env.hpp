@@ -95,6 +95,9 @@ inline std::string daemon_yaml(const std::string& sysfs_root, std::uint16_t port
     << "  csv_path: " << csv_path << "\n"
     << "  queue_capacity: " << v("telemetry.queue_capacity", "8192") << "\n"
     << "  log_level: info\n"
+    << "hmi:\n"
+    << "  listen: " << v("hmi.listen", "\"\"") << "\n"
+    << "  token_file: " << v("hmi.token_file", "\"\"") << "\n"
     << "realtime:\n"
     << "  sched_fifo: " << v("realtime.sched_fifo", "false") << "\n"
     << "  lock_memory: false\n";

@@ -24,11 +24,11 @@ def write_sysfs_tree(root):
 
 def daemon_yaml(*, period_s, sync_delay_s, sync_source, port, sysfs_root, csv_path,
                 realtime=True, priority=80, mode="shared", queue_capacity=16384,
-                cpu_dma_latency_us=-1, egm_port=None):
+                cpu_dma_latency_us=-1, egm_port=None, hmi_listen='""'):
     """A complete configuration. Stick in neutral with the button released: the cycle runs the
     whole control law (state running) without tangential motion, so a long run never reaches the
     workspace box. egm_port: robot.interface egm, listening there (else the socket interface on
-    `port`)."""
+    `port`). hmi_listen: the page's ADDRESS:PORT ('""': no page)."""
     axes = []
     for axis, unit in (("dz", "mm"), ("theta_x", "deg"), ("theta_y", "deg")):
         axes.append(f"""  {axis}:
@@ -84,6 +84,9 @@ telemetry:
   csv_path: {csv_path}
   queue_capacity: {queue_capacity}
   log_level: info
+hmi:
+  listen: {hmi_listen}
+  token_file: ""
 realtime:
   sched_fifo: {rt}
   priority: {priority}

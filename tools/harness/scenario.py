@@ -4,6 +4,7 @@ daemon's config built from the scenario's, the clock chosen, cell and daemon run
 the run summarized and plotted."""
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -56,13 +57,14 @@ def test_signal(config_lines):
     return axis, frequency
 
 
-def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None, egm_port=None):
+def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None, egm_port=None,
+                  hmi=None):
     """The text of the daemon config for this run: the scenario's config with its choices. With
     the lockstep clock the daemon reads its sensors as soon as the sync comes (cycle.sync_delay_s
     0, when the config has the key): the cell holds each status frame back until its sensor files
     hold the joints at lockstep.sensor_read_s of simulated time, so the sensing delay is already
     the cell's, and a wall-clock sleep on top of it would only slow the run, not move the reading
-    in simulated time."""
+    in simulated time. hmi: (listen, token_file) for the operator's page, else it stays off."""
     try:
         with open(base_path, encoding="utf-8") as f:
             lines = f.read().split("\n")
@@ -92,6 +94,9 @@ def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None, e
     if clock == "lockstep" and yaml_text.get_value(lines, "cycle.sync_delay_s") is not None:
         put("cycle.sync_delay_s", "0")
     put("joystick.source", "script")
+    if hmi is not None:
+        put("hmi.listen", hmi[0])
+        put("hmi.token_file", hmi[1] or '""')
     if op["type"] == "programmed":
         put("motion.programmed.direction_deg", f"{op['direction_deg']:g}")
         # The button is the operator's stop in programmed mode: never pressed.
@@ -116,11 +121,16 @@ def command(scenario_path, out, build=None, clock=None, robot_program=None):
     return argv
 
 
+HMI_AT = re.compile(r"HMI at (http://\S+)")
+
+
 def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_s=0.0,
-        robot_program=None):
+        robot_program=None, hmi=None, on_hmi=None):
     """Runs one scenario and writes its files into `out`; returns the summary (as written to
     summary.json). A Failure says what went wrong, with the exit status for it. The robot runs
-    `robot_program` (a RAPID module), else the scenario's robot_program, else the shipped one."""
+    `robot_program` (a RAPID module), else the scenario's robot_program, else the shipped one.
+    hmi: (listen, token_file) turns the operator's page on; on_hmi(url) is called once the
+    daemon serves it."""
     out = os.path.abspath(out)
     os.makedirs(out, exist_ok=True)
     build = os.path.abspath(build)
@@ -168,13 +178,19 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
         config_path = os.path.join(out, "contourd.yaml")
         with open(config_path, "w", encoding="utf-8") as f:
             f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv, clock,
-                                  egm_port))
+                                  egm_port, hmi))
         check = subprocess.run([daemon_bin, "--check-config", config_path],
                                capture_output=True, text=True)
         if check.returncode != 0:
             raise Failure(f"the daemon rejects the config for this run:\n{check.stderr}",
                           EXIT_BAD_INPUT)
         daemon = processes.start([daemon_bin, "--config", config_path], daemon_log)
+        if hmi is not None:
+            m = processes.wait_for_line(daemon_log, HMI_AT, daemon, 30)
+            if m is None:
+                raise Failure(f"contourd did not serve its page:\n{processes.tail(daemon_log)}")
+            if on_hmi is not None:
+                on_hmi(m.group(1))
         limit = timeout_s or (scenario["duration_s"] * (1.5 if clock == "realtime" else 1.0)
                               + 60.0)
         try:

@@ -63,6 +63,16 @@ struct TelemetryConfig {
   bool operator==(const TelemetryConfig&) const = default;
 };
 
+/// The operator's web page (src/hmi/README.md). listen "" disables it; port 0 takes a free port
+/// (the URL is logged). No token file: the page is read-only.
+struct HmiConfig {
+  bool enabled = true;
+  std::string address = "127.0.0.1";  ///< an IP literal (IPv6 without brackets) or localhost
+  int port = 8080;
+  std::string token_file;  ///< "" = read-only page
+  bool operator==(const HmiConfig&) const = default;
+};
+
 struct RealtimeConfig {
   bool sched_fifo = true;
   int priority = 80;        ///< SCHED_FIFO priority 1..99
@@ -96,6 +106,7 @@ struct Config {
   RobotConfig robot;
   SyncConfig sync;
   TelemetryConfig telemetry;
+  HmiConfig hmi;
   safety::CommandLimits safety;
   RealtimeConfig realtime;
   TestSignalConfig test_signal;

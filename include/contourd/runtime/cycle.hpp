@@ -37,10 +37,11 @@ struct ReloadableSettings {
   control::MotionParams motion;  ///< a new mode takes effect through `ready` (stick in neutral)
 };
 
-/// Written by other threads (signal handling), read by the cycle; all lock-free.
+/// Written by other threads (signal handling, the HMI), read by the cycle; all lock-free.
 struct CycleInputs {
   std::atomic<bool> stop{false};
   std::atomic<bool> reset_request{false};
+  std::atomic<bool> operator_stop{false};  ///< latch Fault::operator_stop at the next cycle
   util::LatestValue<ReloadableSettings> settings;
 };
 
@@ -86,6 +87,8 @@ class Cycle {
     io::SensorRead sensors;
     bool neutral = false;
     bool mode_changed = false;
+    bool reset_requested = false;  ///< a reset request (signal, HMI, button) taken this cycle
+    bool stop_requested = false;   ///< the operator's software stop taken this cycle
     Fault fault = Fault::none;
     Decision decision;
     Setpoints setpoints;

@@ -29,6 +29,7 @@ enum class Fault : std::uint8_t {
   tracking_lost,        ///< EGM: the robot is beyond robot.egm.max_tracking_error_mm of its
                         ///< reference (it no longer converges on it)
   messages_lost,        ///< EGM: more than robot.egm.max_seqno_gap EgmRobot messages lost at once
+  operator_stop,        ///< the operator's software stop (the HMI's Stop; not an e-stop)
 };
 
 const char* to_string(Fault f);

@@ -44,7 +44,14 @@ struct TelemetryRecord {
   std::int64_t sync_to_send_us = 0;  ///< sync event to frame written, minus the configured delay
   bool overrun = false;
   bool workspace_limit = false;  ///< translation held back at the workspace box
-  Fault fault = Fault::none;
+  Fault fault = Fault::none;     ///< the latched fault
+  // For the HMI (not in the CSV): why a reset would not be taken, and the operator's set speed.
+  Fault fault_now = Fault::none;  ///< the fault detected this cycle (the cause still present)
+  bool neutral = false;           ///< the stick in neutral
+  bool reset_requested = false;   ///< this cycle took a reset request; `state` is the outcome
+  bool stop_requested = false;    ///< this cycle took an operator stop
+  bool link_connected = false;
+  double set_speed_mm_s = 0;  ///< |v|, the tangential speed asked for, before the motion priority
   /// The predictive mode: ToolPredictor's status ("off", "ok", or why not: a string literal),
   /// its predicted readings once this cycle's command executes, and how far ahead that is.
   const char* prediction = "off";
@@ -58,6 +65,14 @@ enum class LogLevel : std::uint8_t { debug, info, warn, error };
 struct LogEvent {
   LogLevel level = LogLevel::info;
   std::array<char, 160> text{};
+};
+
+/// A consumer of every record after the logger thread has written it (the HMI's feed). Called
+/// on the logger thread, never on the cycle's.
+class TelemetryTap {
+ public:
+  virtual ~TelemetryTap() = default;
+  virtual void record(const TelemetryRecord& r) = 0;
 };
 
 /// The channel between the cycle (producer) and the logger thread (consumer).

@@ -21,8 +21,10 @@ class TelemetryWriter {
   /// Opens csv_path (empty: no CSV). Throws std::runtime_error with the path and errno text.
   /// idle_sleep: how long the thread sleeps when it finds the channel empty
   /// (idle_sleep_for gives the daemon's choice).
+  /// tap (may be null) sees every record after its row.
   TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path,
-                  std::chrono::nanoseconds idle_sleep = std::chrono::milliseconds(5));
+                  std::chrono::nanoseconds idle_sleep = std::chrono::milliseconds(5),
+                  TelemetryTap* tap = nullptr);
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
@@ -56,6 +58,7 @@ class TelemetryWriter {
   std::string csv_path_;
   std::FILE* csv_ = nullptr;
   std::chrono::nanoseconds idle_sleep_;
+  TelemetryTap* tap_;
   std::uint64_t unflushed_ = 0;  ///< rows in the stdio buffer, not yet known to be on disk
   std::chrono::steady_clock::time_point last_report_{};
   bool reported_ = false;

@@ -122,6 +122,9 @@ telemetry:
   csv_path: /tmp/run.csv
   queue_capacity: 1024
   log_level: debug
+hmi:
+  listen: "[::1]:9090"
+  token_file: /etc/contourd/hmi.token
 safety:
   max_step_mm: 5
   max_rotation_step_deg: 1.5

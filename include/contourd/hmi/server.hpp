@@ -1,0 +1,83 @@
+#pragma once
+// The operator's web page, served by the daemon (src/hmi/README.md): HTTP for the page and its
+// state, a WebSocket that streams the cycle's telemetry (at most sample_rate_hz), and three
+// actions (reset, stop, reload) that need the token. Boost.Beast on a thread of its own at normal
+// priority; it reads the cycle only through the Feed's latest-value buffer, so a slow, stalled or
+// hostile client costs the cycle nothing: it is dropped (bounded queue per client) or refused.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "contourd/hmi/feed.hpp"
+#include "contourd/hmi/settings_board.hpp"
+
+namespace contourd::hmi {
+
+/// What the page's actions do. The daemon's implementation sets the cycle's lock-free flags and
+/// signals its own signal thread; tests fake it. Called on the HMI thread.
+class ActionTarget {
+ public:
+  virtual ~ActionTarget() = default;
+  virtual void request_reset() = 0;   ///< as SIGUSR1 and the reset button
+  virtual void request_stop() = 0;    ///< latch Fault::operator_stop
+  virtual void request_reload() = 0;  ///< as SIGHUP
+};
+
+struct ServerOptions {
+  std::string address = "127.0.0.1";
+  std::uint16_t port = 8080;  ///< 0: any free port (port() says which)
+  std::string token;          ///< what actions must carry; "" = a read-only page
+  std::string version;        ///< shown on the page
+  bool dry_run = false;
+  double period_ms = 150;
+  /// How long an action waits for the cycle (or the signal thread) to confirm it.
+  double action_timeout_s = 3.0;
+  std::size_t max_connections = 64;  ///< HTTP and WebSocket together; more are closed at once
+  std::size_t max_header_bytes = 8192;
+  std::size_t max_body_bytes = 1024;
+  double idle_timeout_s = 30;              ///< an HTTP connection silent for this long is closed
+  double sample_rate_hz = 20;              ///< the WebSocket's telemetry at most this often
+  std::size_t client_queue_messages = 32;  ///< a client this far behind is dropped
+  int client_send_buffer_bytes = 65536;    ///< SO_SNDBUF of a WebSocket: bounds the kernel's part
+  int max_actions_per_10_s = 20;           ///< beyond: 429, across all clients
+};
+
+/// Counted on the HMI thread, readable anywhere (tests, the stop line).
+struct ServerCounters {
+  std::atomic<std::uint64_t> connections_open{0};
+  std::atomic<std::uint64_t> connections_refused{0};  ///< beyond max_connections
+  std::atomic<std::uint64_t> clients_open{0};         ///< WebSocket clients
+  std::atomic<std::uint64_t> clients_dropped{0};      ///< too slow: their queue was full
+  std::atomic<std::uint64_t> bad_requests{0};         ///< malformed, oversized, timed out
+  std::atomic<std::uint64_t> actions_accepted{0};
+  std::atomic<std::uint64_t> actions_refused{0};
+  std::atomic<std::uint64_t> messages_sent{0};  ///< WebSocket messages queued to clients
+  std::atomic<std::uint64_t> log_lines{0};      ///< lines the HMI wrote to the log
+};
+
+class Server {
+ public:
+  /// Listens and starts the thread. Throws std::runtime_error ("hmi.listen 127.0.0.1:8080:
+  /// cannot listen: Address already in use").
+  Server(const ServerOptions& options, Feed& feed, SettingsBoard& settings, ActionTarget& actions);
+  ~Server();  ///< closes every connection and joins the thread
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  std::uint16_t port() const;
+  std::string url() const;  ///< http://ADDRESS:PORT/
+  const ServerCounters& counters() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The token in `path`: its first line, surrounding white space removed. Throws
+/// std::runtime_error naming the key and the path when it cannot be read or holds no token.
+std::string read_token_file(const std::string& path);
+
+}  // namespace contourd::hmi

@@ -1,0 +1,314 @@
+#include "http_session.hpp"
+
+#include <boost/beast/http/read.hpp>
+#include <boost/beast/http/write.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
+
+#include "contourd/runtime/fault.hpp"
+#include "messages.hpp"
+#include "page_assets.hpp"
+#include "ws_session.hpp"
+
+namespace contourd::hmi {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+
+namespace {
+
+constexpr std::string_view token_header = "X-Contourd-Token";
+constexpr std::string_view json_type = "application/json";
+constexpr std::string_view text_type = "text/plain; charset=utf-8";
+// The page loads only its own files and talks only to this server.
+constexpr std::string_view page_policy =
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+    "connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; form-action 'none'";
+
+std::string peer_of(const tcp::socket& socket) {
+  boost::system::error_code ec;
+  const tcp::endpoint e = socket.remote_endpoint(ec);
+  if (ec) return "?";
+  return e.address().to_string() + ":" + std::to_string(e.port());
+}
+
+/// The path of a target, without its query.
+std::string_view path_of(std::string_view target) {
+  return target.substr(0, target.find_first_of("?#"));
+}
+
+}  // namespace
+
+HttpSession::HttpSession(tcp::socket&& socket, Server::Impl& server, ConnectionSlot slot)
+    : stream_(std::move(socket)),
+      server_(server),
+      slot_(std::move(slot)),
+      peer_(peer_of(stream_.socket())),
+      buffer_(server.options.max_header_bytes + server.options.max_body_bytes),
+      action_timer_(server.io) {}
+
+void HttpSession::read() {
+  parser_.emplace();
+  parser_->header_limit(static_cast<std::uint32_t>(server_.options.max_header_bytes));
+  parser_->body_limit(server_.options.max_body_bytes);
+  stream_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(server_.options.idle_timeout_s)));
+  http::async_read(stream_, buffer_, *parser_,
+                   [self = shared_from_this()](boost::system::error_code ec, std::size_t) {
+                     self->on_read(ec);
+                   });
+}
+
+void HttpSession::on_read(boost::system::error_code ec) {
+  if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
+      ec == net::error::operation_aborted || ec == net::error::connection_reset ||
+      ec == net::error::eof) {
+    boost::system::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+    return;
+  }
+  if (ec == http::error::header_limit || ec == http::error::buffer_overflow) {
+    return refuse_malformed(
+        http::status::request_header_fields_too_large,
+        "header beyond " + std::to_string(server_.options.max_header_bytes) + " bytes");
+  }
+  if (ec == http::error::body_limit) {
+    return refuse_malformed(
+        http::status::payload_too_large,
+        "body beyond " + std::to_string(server_.options.max_body_bytes) + " bytes");
+  }
+  if (ec) return refuse_malformed(http::status::bad_request, "malformed request: " + ec.message());
+  handle(parser_->release());
+}
+
+void HttpSession::refuse_malformed(http::status status, const std::string& what) {
+  server_.counters.bad_requests++;
+  if (server_.bad_request_log.allow(Clock::now())) {
+    server_.log(spdlog::level::warn, "hmi: {}: {} refused ({}){}", peer_, what,
+                static_cast<unsigned>(status), server_.bad_request_log.suffix());
+  }
+  version_ = 11;
+  send(reply(status, what + "\n", text_type), /*close=*/true);
+}
+
+void HttpSession::handle(Request&& req) {
+  version_ = req.version();
+  keep_alive_ = req.keep_alive();
+  const std::string_view path = path_of(req.target());
+  const bool get = req.method() == http::verb::get || req.method() == http::verb::head;
+
+  if (path == "/ws") {
+    if (!beast::websocket::is_upgrade(req)) {
+      return send(reply(http::status::bad_request, "WebSocket only\n", text_type), !keep_alive_);
+    }
+    if (!same_origin(req[http::field::origin], req[http::field::host])) {
+      server_.counters.bad_requests++;
+      return send(reply(http::status::forbidden, "cross-origin WebSocket refused\n", text_type),
+                  true);
+    }
+    stream_.expires_never();
+    std::make_shared<WsSession>(std::move(stream_), server_, std::move(slot_), peer_)
+        ->start(std::move(req));
+    return;
+  }
+  constexpr std::string_view action_prefix = "/api/action/";
+  if (path.substr(0, action_prefix.size()) == action_prefix) {
+    if (req.method() != http::verb::post) {
+      Response res = reply(http::status::method_not_allowed, "POST only\n", text_type);
+      res.set(http::field::allow, "POST");
+      return send(std::move(res), !keep_alive_);
+    }
+    return act(req, path.substr(action_prefix.size()));
+  }
+  if (!get) {
+    Response res = reply(http::status::method_not_allowed, "GET or HEAD only\n", text_type);
+    res.set(http::field::allow, "GET, HEAD");
+    return send(std::move(res), !keep_alive_);
+  }
+  if (path == "/api/state") {
+    const Sample& s = server_.refresh();
+    Response res = reply(http::status::ok,
+                         state_message(server_.options, s, server_.settings.view()), json_type);
+    if (req.method() == http::verb::head) res.body().clear();
+    return send(std::move(res), !keep_alive_);
+  }
+  // Only the page's own files, by exact name: nothing is looked up on disk, so no traversal.
+  const PageAsset* asset = find_page_asset(path);
+  if (asset == nullptr) {
+    return send(reply(http::status::not_found, "not found\n", text_type), !keep_alive_);
+  }
+  Response res = reply(http::status::ok, std::string(asset->body), asset->content_type);
+  res.set("Content-Security-Policy", page_policy);
+  if (req.method() == http::verb::head) {
+    res.content_length(asset->body.size());
+    res.body().clear();
+  }
+  send(std::move(res), !keep_alive_);
+}
+
+void HttpSession::act(const Request& req, std::string_view name) {
+  const auto refuse = [&](http::status status, const std::string& why) {
+    server_.counters.actions_refused++;
+    server_.log(spdlog::level::warn, "hmi: {}: action {} refused ({}): {}", peer_,
+                std::string(name).substr(0, 24), static_cast<unsigned>(status), why);
+    send(reply(status, action_reply(false, why), json_type), !keep_alive_);
+  };
+  std::optional<Action> action;
+  if (name == "reset") action = Action::reset;
+  if (name == "stop") action = Action::stop;
+  if (name == "reload") action = Action::reload;
+  if (!action) {
+    return send(reply(http::status::not_found, action_reply(false, "no such action"), json_type),
+                !keep_alive_);
+  }
+  // Bounded before anything is checked or logged: a flood gets 429 and one line per 10 s.
+  if (!server_.action_rate.allow(Clock::now())) {
+    server_.counters.actions_refused++;
+    if (server_.action_flood_log.allow(Clock::now())) {
+      server_.log(spdlog::level::warn, "hmi: {}: too many actions: refused (429){}", peer_,
+                  server_.action_flood_log.suffix());
+    }
+    return send(
+        reply(http::status::too_many_requests,
+              action_reply(false, "too many actions; try again in a few seconds"), json_type),
+        !keep_alive_);
+  }
+  if (server_.options.token.empty()) {
+    return refuse(http::status::forbidden, "read-only: no hmi.token_file configured");
+  }
+  if (!same_origin(req[http::field::origin], req[http::field::host])) {
+    return refuse(http::status::forbidden, "cross-origin request");
+  }
+  const auto given = req.find(token_header);
+  if (given == req.end() || !token_matches(given->value(), server_.options.token)) {
+    return refuse(http::status::unauthorized, "token missing or wrong");
+  }
+  const Sample& s = server_.refresh();
+  if (*action == Action::reset) {
+    if (s.records == 0) return refuse(http::status::conflict, "the cycle has not run yet");
+    if (s.last.state != runtime::State::fault) {
+      return refuse(http::status::conflict, std::string("no fault is latched (state ") +
+                                                runtime::to_string(s.last.state) + ")");
+    }
+  }
+  begin(*action);
+}
+
+void HttpSession::begin(Action action) {
+  action_ = action;
+  action_records_ = server_.sample.records;
+  action_settings_ = server_.settings.view().version;
+  action_deadline_ =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(server_.options.action_timeout_s));
+  switch (action) {
+    case Action::reset:
+      server_.actions.request_reset();
+      break;
+    case Action::stop:
+      server_.actions.request_stop();
+      break;
+    case Action::reload:
+      server_.actions.request_reload();
+      break;
+  }
+  check_action();
+}
+
+// Polled every 20 ms: the cycle takes the flag at its next iteration and marks the record of
+// that cycle, which reaches the feed through the logger thread (up to 100 ms later); that
+// record's state is the answer.
+void HttpSession::check_action() {
+  const Sample& s = server_.refresh();
+  switch (action_) {
+    case Action::reset:
+      if (s.reset_taken.record > action_records_) {
+        const runtime::TelemetryRecord& r = s.reset_taken.at;
+        if (r.state != runtime::State::fault) {
+          return finish_action(http::status::ok, true,
+                               std::string("fault cleared; state ") + runtime::to_string(r.state));
+        }
+        std::string why = "fault " + std::string(runtime::to_string(r.fault)) + " kept: ";
+        if (r.fault_now != runtime::Fault::none) {
+          why += std::string("its cause is still there (") + runtime::to_string(r.fault_now) + ")";
+        } else if (!r.neutral) {
+          why += "the stick is not in neutral";
+        } else {
+          why += "the robot is not connected";
+        }
+        return finish_action(http::status::conflict, false, why);
+      }
+      break;
+    case Action::stop:
+      if (s.stop_taken.record > action_records_) {
+        return finish_action(http::status::ok, true,
+                             std::string("robot stopped; fault ") +
+                                 runtime::to_string(s.stop_taken.at.fault) + " latched");
+      }
+      break;
+    case Action::reload: {
+      const SettingsView v = server_.settings.view();
+      if (v.version != action_settings_) {
+        const bool ok = v.reload == ReloadStatus::accepted;
+        return finish_action(ok ? http::status::ok : http::status::conflict, ok, v.reload_message);
+      }
+      break;
+    }
+  }
+  if (Clock::now() >= action_deadline_) {
+    return finish_action(http::status::gateway_timeout, false,
+                         action_ == Action::reload
+                             ? "the reload did not answer in time"
+                             : "the cycle did not answer in time (is it running?)");
+  }
+  action_timer_.expires_after(std::chrono::milliseconds(20));
+  action_timer_.async_wait([self = shared_from_this()](boost::system::error_code ec) {
+    if (!ec) self->check_action();
+  });
+}
+
+void HttpSession::finish_action(http::status status, bool ok, const std::string& message) {
+  static constexpr std::array<const char*, 3> names{"reset", "stop", "reload"};
+  const char* name = names[static_cast<std::size_t>(action_)];
+  if (ok) {
+    server_.counters.actions_accepted++;
+  } else {
+    server_.counters.actions_refused++;
+  }
+  // The reload's message may hold several lines of errors: the log gets its first line only (the
+  // signal thread has logged them all).
+  server_.log(ok ? spdlog::level::info : spdlog::level::warn, "hmi: {}: action {} {} ({}): {}",
+              peer_, name, ok ? "done" : "not done", static_cast<unsigned>(status),
+              message.substr(0, message.find('\n')));
+  send(reply(status, action_reply(ok, message), json_type), !keep_alive_);
+}
+
+HttpSession::Response HttpSession::reply(http::status status, std::string body,
+                                         std::string_view type) {
+  Response res{status, version_};
+  res.set(http::field::server, "contourd-hmi");
+  res.set(http::field::content_type, type);
+  res.set(http::field::cache_control, "no-store");
+  res.set("X-Content-Type-Options", "nosniff");
+  res.set("X-Frame-Options", "DENY");
+  res.set("Referrer-Policy", "no-referrer");
+  res.body() = std::move(body);
+  res.prepare_payload();
+  return res;
+}
+
+void HttpSession::send(Response&& res, bool close) {
+  res.keep_alive(!close);
+  auto held = std::make_shared<Response>(std::move(res));
+  http::async_write(
+      stream_, *held,
+      [self = shared_from_this(), held, close](boost::system::error_code ec, std::size_t) {
+        if (ec || close) {
+          boost::system::error_code ignored;
+          self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+          return;
+        }
+        self->read();
+      });
+}
+
+}  // namespace contourd::hmi

@@ -1,0 +1,56 @@
+#pragma once
+// One HTTP connection: the page's files, /api/state, the actions, and the upgrade to the
+// WebSocket. One request at a time, each within the header and body limits and the idle timeout;
+// anything malformed or oversized is answered (400, 413, 431) and the connection closed.
+#include <boost/asio/steady_timer.hpp>
+#include <boost/beast/core/flat_buffer.hpp>
+#include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/message.hpp>
+#include <boost/beast/http/parser.hpp>
+#include <boost/beast/http/string_body.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "server_impl.hpp"
+
+namespace contourd::hmi {
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket&& socket, Server::Impl& server, ConnectionSlot slot);
+  void start() { read(); }
+
+ private:
+  using Request = boost::beast::http::request<boost::beast::http::string_body>;
+  using Response = boost::beast::http::response<boost::beast::http::string_body>;
+  enum class Action : std::uint8_t { reset, stop, reload };
+
+  void read();
+  void on_read(boost::system::error_code ec);
+  void handle(Request&& req);
+  void refuse_malformed(boost::beast::http::status status, const std::string& what);
+  void act(const Request& req, std::string_view name);
+  void begin(Action action);
+  void check_action();
+  void finish_action(boost::beast::http::status status, bool ok, const std::string& message);
+  Response reply(boost::beast::http::status status, std::string body, std::string_view type);
+  void send(Response&& res, bool close);
+
+  boost::beast::tcp_stream stream_;
+  Server::Impl& server_;
+  ConnectionSlot slot_;
+  std::string peer_;
+  boost::beast::flat_buffer buffer_;
+  std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
+  unsigned version_ = 11;
+  bool keep_alive_ = false;
+  // The action under way: it is answered once the cycle (or the signal thread) shows its effect.
+  net::steady_timer action_timer_;
+  Action action_ = Action::reset;
+  std::uint64_t action_records_ = 0;   ///< the feed's record count when it was requested
+  std::uint64_t action_settings_ = 0;  ///< the settings version when it was requested
+  Clock::time_point action_deadline_{};
+};
+
+}  // namespace contourd::hmi

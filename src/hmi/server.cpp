@@ -1,0 +1,129 @@
+#include "contourd/hmi/server.hpp"
+
+#include <pthread.h>
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/ip/address.hpp>
+#include <chrono>
+#include <stdexcept>
+
+#include "http_session.hpp"
+#include "messages.hpp"
+#include "server_impl.hpp"
+#include "ws_session.hpp"
+
+namespace contourd::hmi {
+
+Server::Impl::Impl(const ServerOptions& o, Feed& f, SettingsBoard& s, ActionTarget& a)
+    : options(o),
+      feed(f),
+      settings(s),
+      actions(a),
+      action_rate(o.max_actions_per_10_s, std::chrono::seconds(10)) {}
+
+void Server::Impl::start_accepting() {
+  acceptor.async_accept([this](boost::system::error_code ec, tcp::socket socket) {
+    if (ec == net::error::operation_aborted || !acceptor.is_open()) return;
+    if (!ec) {
+      if (counters.connections_open.load() >= options.max_connections) {
+        // Full: closed at once (no reply: a reply would cost what the limit protects).
+        counters.connections_refused++;
+        if (refused_connection_log.allow(Clock::now())) {
+          log(spdlog::level::warn, "hmi: {} connections open: refusing more{}",
+              options.max_connections, refused_connection_log.suffix());
+        }
+        boost::system::error_code ignored;
+        socket.close(ignored);
+      } else {
+        std::make_shared<HttpSession>(std::move(socket), *this, ConnectionSlot(counters))->start();
+      }
+    }
+    start_accepting();
+  });
+}
+
+void Server::Impl::add_client(const std::shared_ptr<WsSession>& client) {
+  clients.push_back(client);
+}
+
+// The stream's clock: new samples at most sample_rate_hz, settings when they change.
+void Server::Impl::on_tick() {
+  const Sample& s = refresh();
+  std::shared_ptr<const std::string> sample_msg;
+  if (s.records != sample_sent && s.records > 0) {
+    sample_sent = s.records;
+    sample_msg = std::make_shared<const std::string>(sample_message(s, options.period_ms));
+  }
+  std::shared_ptr<const std::string> settings_msg;
+  const SettingsView v = settings.view();
+  if (v.version != settings_sent) {
+    settings_sent = v.version;
+    settings_msg = std::make_shared<const std::string>(settings_message(v));
+  }
+  std::erase_if(clients, [](const std::weak_ptr<WsSession>& w) { return w.expired(); });
+  for (const auto& w : clients) {
+    if (auto c = w.lock()) {
+      if (settings_msg) c->send(settings_msg);
+      if (sample_msg) c->send(sample_msg);
+    }
+  }
+  const auto period = std::chrono::duration<double>(1.0 / options.sample_rate_hz);
+  tick.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(period));
+  tick.async_wait([this](boost::system::error_code ec) {
+    if (!ec) on_tick();
+  });
+}
+
+void Server::Impl::close_all() {
+  boost::system::error_code ignored;
+  acceptor.close(ignored);
+  tick.cancel();
+  for (const auto& w : clients) {
+    if (auto c = w.lock()) c->close();
+  }
+}
+
+Server::Server(const ServerOptions& options, Feed& feed, SettingsBoard& settings,
+               ActionTarget& actions)
+    : impl_(std::make_unique<Impl>(options, feed, settings, actions)) {
+  const std::string where = "hmi.listen " + options.address + ":" + std::to_string(options.port);
+  boost::system::error_code ec;
+  const net::ip::address address = net::ip::make_address(options.address, ec);
+  if (ec) throw std::runtime_error(where + ": not an IP address");
+  const tcp::endpoint endpoint(address, options.port);
+  Impl& s = *impl_;
+  if (s.acceptor.open(endpoint.protocol(), ec) ||
+      s.acceptor.set_option(net::socket_base::reuse_address(true), ec) ||
+      s.acceptor.bind(endpoint, ec) ||
+      s.acceptor.listen(net::socket_base::max_listen_connections, ec)) {
+    throw std::runtime_error(where + ": cannot listen: " + ec.message());
+  }
+  s.bound_port = s.acceptor.local_endpoint(ec).port();
+  s.start_accepting();
+  s.on_tick();
+  s.thread = std::thread([&s] {
+    pthread_setname_np(pthread_self(), "contourd-hmi");
+    s.io.run();
+  });
+}
+
+Server::~Server() {
+  Impl& s = *impl_;
+  net::dispatch(s.io, [&s] { s.close_all(); });
+  // Sessions still closing get a moment; then the loop stops regardless.
+  net::steady_timer grace(s.io, std::chrono::milliseconds(200));
+  grace.async_wait([&s](boost::system::error_code) { s.io.stop(); });
+  s.thread.join();
+}
+
+std::uint16_t Server::port() const { return impl_->bound_port; }
+
+std::string Server::url() const {
+  const std::string& a = impl_->options.address;
+  const bool v6 = a.find(':') != std::string::npos;
+  return "http://" + (v6 ? "[" + a + "]" : a) + ":" + std::to_string(port()) + "/";
+}
+
+const ServerCounters& Server::counters() const { return impl_->counters; }
+
+}  // namespace contourd::hmi

@@ -1,0 +1,81 @@
+#pragma once
+// The HMI server's insides, shared by its sessions. Everything here lives on the HMI thread
+// (one io_context, one thread), so nothing needs a lock; only the counters are atomic, for
+// readers elsewhere.
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "access.hpp"
+#include "contourd/hmi/server.hpp"
+
+namespace contourd::hmi {
+
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+class WsSession;
+
+/// One open connection, counted while its session holds it.
+class ConnectionSlot {
+ public:
+  explicit ConnectionSlot(ServerCounters& c) : counters_(&c) { counters_->connections_open++; }
+  ~ConnectionSlot() {
+    if (counters_ != nullptr) counters_->connections_open--;
+  }
+  ConnectionSlot(ConnectionSlot&& o) noexcept : counters_(o.counters_) { o.counters_ = nullptr; }
+  ConnectionSlot(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(ConnectionSlot&&) = delete;
+
+ private:
+  ServerCounters* counters_;
+};
+
+struct Server::Impl {
+  Impl(const ServerOptions& o, Feed& f, SettingsBoard& s, ActionTarget& a);
+
+  void start_accepting();
+  void on_tick();
+  void add_client(const std::shared_ptr<WsSession>& client);
+  void close_all();
+  /// The newest sample (the feed's buffer has one reader: this thread).
+  const Sample& refresh() {
+    sample = feed.latest();
+    return sample;
+  }
+
+  template <typename... Args>
+  void log(spdlog::level::level_enum level, spdlog::format_string_t<Args...> fmt, Args&&... args) {
+    counters.log_lines++;
+    spdlog::log(level, fmt, std::forward<Args>(args)...);
+  }
+
+  ServerOptions options;
+  Feed& feed;
+  SettingsBoard& settings;
+  ActionTarget& actions;
+  ServerCounters counters;  // before io: sessions destroyed with io's handlers still count
+  Sample sample;
+  std::uint64_t sample_sent = 0;        ///< records count of the last sample streamed
+  std::uint64_t settings_sent = ~0ULL;  ///< version of the last settings streamed
+  RateLimit action_rate;
+  LogLimit bad_request_log{std::chrono::seconds(10)};
+  LogLimit refused_connection_log{std::chrono::seconds(10)};
+  LogLimit dropped_client_log{std::chrono::seconds(10)};
+  LogLimit action_flood_log{std::chrono::seconds(10)};
+  std::vector<std::weak_ptr<WsSession>> clients;
+  net::io_context io{1};
+  tcp::acceptor acceptor{io};
+  net::steady_timer tick{io};
+  std::uint16_t bound_port = 0;
+  std::thread thread;
+};
+
+}  // namespace contourd::hmi

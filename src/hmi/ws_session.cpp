@@ -1,0 +1,99 @@
+#include "ws_session.hpp"
+
+#include "messages.hpp"
+
+namespace contourd::hmi {
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+
+WsSession::WsSession(beast::tcp_stream&& stream, Server::Impl& server, ConnectionSlot slot,
+                     std::string peer)
+    : ws_(std::move(stream)), server_(server), slot_(std::move(slot)), peer_(std::move(peer)) {}
+
+WsSession::~WsSession() {
+  if (counted_) server_.counters.clients_open--;
+}
+
+void WsSession::start(beast::http::request<beast::http::string_body> request) {
+  beast::get_lowest_layer(ws_).expires_never();  // the websocket keeps its own timeouts
+  boost::system::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().set_option(
+      net::socket_base::send_buffer_size(server_.options.client_send_buffer_bytes), ignored);
+  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.set_option(websocket::stream_base::decorator(
+      [](websocket::response_type& res) { res.set(beast::http::field::server, "contourd-hmi"); }));
+  ws_.read_message_max(1024);
+  ws_.async_accept(request, [self = shared_from_this()](boost::system::error_code ec) {
+    if (ec) return;
+    self->open_ = true;
+    self->counted_ = true;
+    self->server_.counters.clients_open++;
+    self->server_.add_client(self);
+    self->send(std::make_shared<const std::string>(info_message(self->server_.options)));
+    self->send(
+        std::make_shared<const std::string>(settings_message(self->server_.settings.view())));
+    const Sample& s = self->server_.refresh();
+    if (s.records > 0) {
+      self->send(
+          std::make_shared<const std::string>(sample_message(s, self->server_.options.period_ms)));
+    }
+    self->read();
+  });
+}
+
+void WsSession::read() {
+  ws_.async_read(incoming_, [self = shared_from_this()](boost::system::error_code ec, std::size_t) {
+    if (ec) {
+      self->open_ = false;
+      return;  // closed by the page, too large a message, or a dead peer: the session ends
+    }
+    self->incoming_.consume(self->incoming_.size());
+    self->read();
+  });
+}
+
+void WsSession::send(const std::shared_ptr<const std::string>& message) {
+  if (!open_) return;
+  if (queue_.size() >= server_.options.client_queue_messages) {
+    server_.counters.clients_dropped++;
+    if (server_.dropped_client_log.allow(Clock::now())) {
+      server_.log(spdlog::level::warn, "hmi: {}: WebSocket client {} messages behind: dropped{}",
+                  peer_, queue_.size(), server_.dropped_client_log.suffix());
+    }
+    close();
+    return;
+  }
+  queue_.push_back(message);
+  server_.counters.messages_sent++;
+  if (!writing_) write();
+}
+
+void WsSession::write() {
+  writing_ = true;
+  ws_.text(true);
+  ws_.async_write(net::buffer(*queue_.front()),
+                  [self = shared_from_this()](boost::system::error_code ec, std::size_t) {
+                    self->queue_.pop_front();
+                    if (ec) {
+                      self->open_ = false;
+                      self->writing_ = false;
+                      return;
+                    }
+                    if (self->queue_.empty()) {
+                      self->writing_ = false;
+                    } else {
+                      self->write();
+                    }
+                  });
+}
+
+// A hard close: the peer may not be reading, so no closing handshake is waited for.
+void WsSession::close() {
+  open_ = false;
+  boost::system::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ignored);
+  beast::get_lowest_layer(ws_).socket().close(ignored);
+}
+
+}  // namespace contourd::hmi

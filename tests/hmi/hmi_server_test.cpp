@@ -1,0 +1,480 @@
+// The HMI server over real sockets: what it serves, who may act, and what a hostile or broken
+// client gets (issue 15, "Abuse"). A fake cycle feeds it records and answers its actions the way
+// the real cycle does (a request is taken at the next record, which says the outcome).
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "contourd/hmi/server.hpp"
+
+namespace contourd::hmi {
+namespace {
+
+namespace net = boost::asio;
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+using net::ip::tcp;
+using runtime::Fault;
+using runtime::State;
+using namespace std::chrono_literals;
+
+constexpr const char* token = "test-token-0123456789abcdef";
+
+/// Plays the cycle (one record every 10 ms) and the signal thread (reloads).
+class FakeCycle final : public ActionTarget {
+ public:
+  FakeCycle(Feed& feed, SettingsBoard& board) : feed_(feed), board_(board) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~FakeCycle() override {
+    quit_.store(true);
+    thread_.join();
+  }
+  void request_reset() override { reset_.store(true); }
+  void request_stop() override { stop_.store(true); }
+  void request_reload() override { reload_.store(true); }
+
+  std::atomic<Fault> cause{Fault::none};  ///< a fault whose cause is present
+  std::atomic<bool> neutral{true};
+  std::atomic<int> reloads{0};
+
+ private:
+  void run() {
+    std::uint64_t cycle = 0;
+    State state = State::running;
+    Fault latched = Fault::none;
+    while (!quit_.load()) {
+      runtime::TelemetryRecord r;
+      r.cycle = cycle;
+      r.t_s = 0.01 * static_cast<double>(cycle++);
+      r.synced = true;
+      r.link_connected = true;
+      r.neutral = neutral.load();
+      r.fault_now = cause.load();
+      r.stop_requested = stop_.exchange(false);
+      if (r.stop_requested && r.fault_now == Fault::none) r.fault_now = Fault::operator_stop;
+      if (r.fault_now != Fault::none && state != State::fault) {
+        state = State::fault;
+        latched = r.fault_now;
+      }
+      r.reset_requested = reset_.exchange(false);
+      if (r.reset_requested && state == State::fault && r.fault_now == Fault::none && r.neutral) {
+        state = State::ready;
+        latched = Fault::none;
+      } else if (state == State::ready && r.neutral) {
+        state = State::running;
+      }
+      r.state = state;
+      r.fault = latched;
+      r.dz_mm = std::sin(r.t_s);
+      feed_.record(r);
+      if (reload_.exchange(false)) {
+        board_.reload_accepted(control::AxisGains{}, "gains and motion reloaded from test.yaml");
+        reloads++;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+
+  Feed& feed_;
+  SettingsBoard& board_;
+  std::atomic<bool> reset_{false}, stop_{false}, reload_{false}, quit_{false};
+  std::thread thread_;
+};
+
+ServerOptions test_options(std::string with_token = token) {
+  ServerOptions o;
+  o.port = 0;
+  o.token = std::move(with_token);
+  o.version = "test";
+  o.idle_timeout_s = 1.0;
+  o.max_connections = 64;
+  o.client_queue_messages = 8;
+  o.client_send_buffer_bytes = 4096;
+  o.max_actions_per_10_s = 20;
+  o.action_timeout_s = 5.0;
+  return o;
+}
+
+/// Waits up to `timeout` for `done`.
+template <class F>
+bool eventually(F done, std::chrono::milliseconds timeout = 20s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+int connect_to(std::uint16_t port, int receive_buffer = 0) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (receive_buffer > 0) {
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
+  }
+  timeval tv{10, 0};  // no test read waits forever
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// Sends `raw` and reads until the server closes (or 10 s pass): the whole answer.
+std::string talk(std::uint16_t port, const std::string& raw) {
+  const int fd = connect_to(port);
+  if (fd < 0) return "";
+  ::send(fd, raw.data(), raw.size(), MSG_NOSIGNAL);
+  std::string got;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    got.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return got;
+}
+
+int status_of(const std::string& response) {
+  if (response.rfind("HTTP/1.", 0) != 0 || response.size() < 12) return 0;
+  return std::stoi(response.substr(9, 3));
+}
+
+std::string body_of(const std::string& response) {
+  const std::size_t end = response.find("\r\n\r\n");
+  return end == std::string::npos ? "" : response.substr(end + 4);
+}
+
+std::string get(std::uint16_t port, const std::string& target, const std::string& method = "GET") {
+  return talk(port,
+              method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+}
+
+std::string post(std::uint16_t port, const std::string& target, const std::string& headers = "") {
+  return talk(port, "POST " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                        "\r\nConnection: close\r\nContent-Length: 0\r\n" + headers + "\r\n");
+}
+
+std::string with_token(const std::string& t = token) { return "X-Contourd-Token: " + t + "\r\n"; }
+
+class HmiServer : public ::testing::Test {
+ protected:
+  void start(ServerOptions options = test_options()) {
+    server_ = std::make_unique<Server>(options, feed_, board_, cycle_);
+    port_ = server_->port();
+    ASSERT_NE(port_, 0);
+  }
+  const ServerCounters& counters() const { return server_->counters(); }
+
+  Feed feed_;
+  SettingsBoard board_{control::AxisGains{}};
+  FakeCycle cycle_{feed_, board_};
+  std::unique_ptr<Server> server_;
+  std::uint16_t port_ = 0;
+};
+
+/// A WebSocket client on the test's own io_context that counts what it receives.
+struct Client {
+  explicit Client(net::io_context& io) : ws(io) {}
+  void start(std::uint16_t port) {
+    tcp::resolver r(ws.get_executor());
+    net::connect(beast::get_lowest_layer(ws), r.resolve("127.0.0.1", std::to_string(port)));
+    ws.handshake("127.0.0.1:" + std::to_string(port), "/ws");
+    read();
+  }
+  void read() {
+    ws.async_read(buffer, [this](beast::error_code ec, std::size_t) {
+      if (ec) {
+        closed = true;
+        return;
+      }
+      const std::string text = beast::buffers_to_string(buffer.data());
+      buffer.consume(buffer.size());
+      if (text.find("\"type\":\"sample\"") != std::string::npos) samples++;
+      if (text.find("\"type\":\"info\"") != std::string::npos) infos++;
+      if (text.find("\"type\":\"settings\"") != std::string::npos) settings++;
+      read();
+    });
+  }
+  websocket::stream<tcp::socket> ws;
+  beast::flat_buffer buffer;
+  std::atomic<int> samples{0}, infos{0}, settings{0};
+  std::atomic<bool> closed{false};
+};
+
+TEST_F(HmiServer, ServesThePageItsStateAndNothingElse) {
+  start();
+  const std::string page = get(port_, "/");
+  EXPECT_EQ(status_of(page), 200);
+  EXPECT_NE(page.find("Content-Security-Policy: default-src 'none'"), std::string::npos);
+  EXPECT_NE(body_of(page).find("<!DOCTYPE html>"), std::string::npos);
+  EXPECT_EQ(status_of(get(port_, "/index.html")), 200);
+  const std::string js = get(port_, "/hmi.js?v=1");
+  EXPECT_EQ(status_of(js), 200);
+  EXPECT_NE(js.find("Content-Type: text/javascript"), std::string::npos);
+  EXPECT_EQ(status_of(get(port_, "/hmi.css")), 200);
+  const std::string head = get(port_, "/", "HEAD");
+  EXPECT_EQ(status_of(head), 200);
+  EXPECT_EQ(body_of(head), "");
+  EXPECT_EQ(status_of(get(port_, "/", "PUT")), 405);
+  const std::string state = get(port_, "/api/state");
+  EXPECT_EQ(status_of(state), 200);
+  EXPECT_NE(body_of(state).find("\"info\":{\"type\":\"info\""), std::string::npos);
+
+  // Traversal in every spelling: nothing outside the page's own files, no file content.
+  for (const char* target :
+       {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/hmi.js/../../../etc/passwd",
+        "//etc/passwd", "/..%2f..%2fetc%2fpasswd", "/page/index.html", "/etc/passwd", "/./hmi.js",
+        "/HMI.JS", "/hmi.js%00.html", "/proc/self/environ"}) {
+    const std::string r = get(port_, target);
+    EXPECT_EQ(status_of(r), 404) << target;
+    EXPECT_EQ(r.find("root:"), std::string::npos) << target;
+  }
+}
+
+TEST_F(HmiServer, ActionsNeedTheTokenFromThisOrigin) {
+  start();
+  ASSERT_TRUE(eventually([&] { return feed_.latest().records > 2; }));
+  const std::string reset = "/api/action/reset";
+  EXPECT_EQ(status_of(post(port_, reset)), 401);
+  EXPECT_EQ(status_of(post(port_, reset, with_token("wrong-token-0123456789abcd"))), 401);
+  EXPECT_EQ(status_of(post(port_, reset, with_token(std::string(token) + "x"))), 401);
+  EXPECT_EQ(status_of(post(port_, reset, with_token() + "Origin: http://evil.example\r\n")), 403);
+  EXPECT_EQ(status_of(post(port_, "/api/action/format-disk", with_token())), 404);
+  EXPECT_EQ(status_of(get(port_, reset)), 405);
+
+  // Running: nothing to reset. Stop latches operator_stop; reset needs the cause gone.
+  const std::string no_fault = post(port_, reset, with_token());
+  EXPECT_EQ(status_of(no_fault), 409);
+  EXPECT_NE(body_of(no_fault).find("no fault is latched"), std::string::npos) << no_fault;
+  const std::string same_origin = "Origin: http://127.0.0.1:" + std::to_string(port_) + "\r\n";
+  const std::string stop = post(port_, "/api/action/stop", with_token() + same_origin);
+  EXPECT_EQ(status_of(stop), 200) << stop;
+  EXPECT_NE(body_of(stop).find("operator_stop latched"), std::string::npos) << stop;
+  cycle_.cause.store(Fault::contact_lost);
+  const std::string kept = post(port_, reset, with_token());
+  EXPECT_EQ(status_of(kept), 409) << kept;
+  EXPECT_NE(body_of(kept).find("cause is still there (contact_lost)"), std::string::npos) << kept;
+  cycle_.cause.store(Fault::none);
+  cycle_.neutral.store(false);
+  const std::string stick = post(port_, reset, with_token());
+  EXPECT_NE(body_of(stick).find("stick is not in neutral"), std::string::npos) << stick;
+  cycle_.neutral.store(true);
+  const std::string cleared = post(port_, reset, with_token());
+  EXPECT_EQ(status_of(cleared), 200) << cleared;
+  EXPECT_NE(body_of(cleared).find("fault cleared"), std::string::npos) << cleared;
+
+  const std::string reload = post(port_, "/api/action/reload", with_token());
+  EXPECT_EQ(status_of(reload), 200) << reload;
+  EXPECT_NE(body_of(reload).find("reloaded from test.yaml"), std::string::npos) << reload;
+  EXPECT_EQ(cycle_.reloads.load(), 1);
+  EXPECT_EQ(counters().actions_accepted.load(), 3u);
+}
+
+TEST_F(HmiServer, WithoutATokenThePageIsReadOnly) {
+  start(test_options(""));
+  const std::string r = post(port_, "/api/action/stop", with_token());
+  EXPECT_EQ(status_of(r), 403);
+  EXPECT_NE(body_of(r).find("read-only"), std::string::npos);
+  EXPECT_NE(body_of(get(port_, "/api/state")).find("\"actions_enabled\":false"), std::string::npos);
+  EXPECT_EQ(counters().actions_accepted.load(), 0u);
+}
+
+TEST_F(HmiServer, GuessingTheTokenIsRateLimitedAndLoggedBoundedly) {
+  start();
+  const std::uint64_t lines_before = counters().log_lines.load();
+  int refused = 0, throttled = 0;
+  for (int i = 0; i < 60; ++i) {
+    const int s =
+        status_of(post(port_, "/api/action/stop", with_token("guess-" + std::to_string(i))));
+    refused += s == 401;
+    throttled += s == 429;
+  }
+  EXPECT_EQ(refused, 20);  // max_actions_per_10_s
+  EXPECT_EQ(throttled, 40);
+  // One line per refused guess, one for the flood.
+  EXPECT_LE(counters().log_lines.load() - lines_before, 21u);
+  EXPECT_EQ(feed_.latest().last.state, State::running);  // no guess stopped anything
+}
+
+TEST_F(HmiServer, FiftyClientsAtOnceAllGetTheStream) {
+  start();
+  net::io_context io;
+  std::vector<std::unique_ptr<Client>> clients;
+  for (int i = 0; i < 50; ++i) {
+    clients.push_back(std::make_unique<Client>(io));
+    clients.back()->start(port_);
+  }
+  std::thread runner([&] { io.run(); });
+  const bool all = eventually([&] {
+    for (const auto& c : clients) {
+      if (c->samples.load() < 10) return false;
+    }
+    return true;
+  });
+  EXPECT_TRUE(all);
+  EXPECT_EQ(counters().clients_open.load(), 50u);
+  EXPECT_EQ(counters().clients_dropped.load(), 0u);
+  for (const auto& c : clients) {
+    EXPECT_EQ(c->infos.load(), 1);
+    EXPECT_GE(c->settings.load(), 1);
+  }
+  net::post(io, [&] {
+    for (auto& c : clients) beast::get_lowest_layer(c->ws).close();
+  });
+  runner.join();
+  EXPECT_TRUE(eventually([&] { return counters().clients_open.load() == 0; }));
+  EXPECT_EQ(status_of(get(port_, "/")), 200);
+}
+
+TEST_F(HmiServer, AClientThatNeverReadsIsDroppedAndTheOthersGoOn) {
+  start();
+  // The stalled one: a WebSocket handshake by hand, then never a read, with a small buffer.
+  const int stalled = connect_to(port_, 2048);
+  ASSERT_GE(stalled, 0);
+  const std::string upgrade =
+      "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
+      "Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+      "Sec-WebSocket-Version: 13\r\n\r\n";
+  ::send(stalled, upgrade.data(), upgrade.size(), MSG_NOSIGNAL);
+  char head[256];
+  ASSERT_GT(::recv(stalled, head, 12, 0), 0);
+  EXPECT_EQ(std::string(head, 12), "HTTP/1.1 101");
+
+  net::io_context io;
+  Client reader(io);
+  reader.start(port_);
+  std::thread runner([&] { io.run(); });
+  EXPECT_TRUE(eventually([&] { return counters().clients_dropped.load() >= 1; }, 60s));
+  const int after_drop = reader.samples.load();
+  EXPECT_TRUE(eventually([&] { return reader.samples.load() >= after_drop + 10; }));
+  EXPECT_FALSE(reader.closed.load());
+  EXPECT_EQ(counters().clients_open.load(), 1u);
+  net::post(io, [&] { beast::get_lowest_layer(reader.ws).close(); });
+  runner.join();
+  ::close(stalled);
+}
+
+TEST_F(HmiServer, MalformedOversizedAndIdleRequestsAreAnsweredOrDropped) {
+  start();
+  EXPECT_EQ(status_of(talk(port_, std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03", 11) +
+                                      "\r\n\r\n")),
+            400);
+  EXPECT_EQ(status_of(talk(port_, "GET /\r\n\r\n")), 400);  // HTTP/0.9
+  EXPECT_EQ(status_of(talk(port_, "GET / HTTP/1.1\r\nHost: x\r\nX-Pad: " + std::string(20000, 'a') +
+                                      "\r\n\r\n")),
+            431);
+  EXPECT_EQ(status_of(talk(port_,
+                           "POST /api/action/stop HTTP/1.1\r\nHost: x\r\n"
+                           "Content-Length: 100000\r\n\r\n" +
+                               std::string(2000, 'b'))),
+            413);
+  EXPECT_EQ(status_of(talk(port_, "GET / HTTP/1.1\r\nHost: x\r\nContent-Length: -1\r\n\r\n")), 400);
+  // A client that opens and says nothing is closed after idle_timeout_s (1 s here).
+  const int idle = connect_to(port_);
+  char c;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(::recv(idle, &c, 1, 0), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 9s);  // closed, not our own 10 s timeout
+  ::close(idle);
+  // A WebSocket from another site's page is refused.
+  const std::string cross =
+      talk(port_,
+           "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+           "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n"
+           "Origin: http://evil.example\r\n\r\n");
+  EXPECT_EQ(status_of(cross), 403);
+
+  // A flood of bad requests: each answered, the log bounded.
+  const std::uint64_t lines_before = counters().log_lines.load();
+  for (int i = 0; i < 200; ++i) EXPECT_EQ(status_of(talk(port_, "BREW /pot HTCPCP\r\n\r\n")), 400);
+  EXPECT_LE(counters().log_lines.load() - lines_before, 2u);
+  EXPECT_GE(counters().bad_requests.load(), 205u);
+  EXPECT_EQ(status_of(get(port_, "/")), 200);
+}
+
+TEST_F(HmiServer, ConnectionsBeyondTheLimitAreClosed) {
+  ServerOptions o = test_options();
+  o.max_connections = 10;
+  o.idle_timeout_s = 30;
+  start(o);
+  std::vector<int> held;
+  for (int i = 0; i < 10; ++i) held.push_back(connect_to(port_));
+  ASSERT_TRUE(eventually([&] { return counters().connections_open.load() == 10; }));
+  const int extra = connect_to(port_);
+  char c;
+  EXPECT_LE(::recv(extra, &c, 1, 0), 0);  // closed at once
+  ::close(extra);
+  EXPECT_GE(counters().connections_refused.load(), 1u);
+  for (const int fd : held) ::close(fd);
+  EXPECT_TRUE(eventually([&] { return counters().connections_open.load() == 0; }));
+  EXPECT_EQ(status_of(get(port_, "/")), 200);
+}
+
+TEST(HmiServerStart, ATakenPortIsOneClearError) {
+  Feed feed;
+  SettingsBoard board{control::AxisGains{}};
+  FakeCycle cycle(feed, board);
+  Server first(test_options(), feed, board, cycle);
+  ServerOptions o = test_options();
+  o.port = first.port();
+  try {
+    Server second(o, feed, board, cycle);
+    FAIL() << "a second server on the same port started";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "hmi.listen 127.0.0.1:" + std::to_string(o.port) +
+                                         ": cannot listen: Address already in use");
+  }
+  EXPECT_EQ(first.url(), "http://127.0.0.1:" + std::to_string(first.port()) + "/");
+}
+
+TEST(HmiTokenFile, IsReadOrRefusedWithItsPath) {
+  char dir[] = "/tmp/contourd-token-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/token";
+  EXPECT_THROW(
+      {
+        try {
+          read_token_file(path);
+        } catch (const std::runtime_error& e) {
+          EXPECT_EQ(std::string(e.what()),
+                    "hmi.token_file " + path + ": cannot read: No such file or directory");
+          throw;
+        }
+      },
+      std::runtime_error);
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs("  short\n", f);
+  std::fclose(f);
+  EXPECT_THROW(read_token_file(path), std::runtime_error);
+  f = std::fopen(path.c_str(), "w");
+  std::fputs("  0123456789abcdefXYZ \nsecond line\n", f);
+  std::fclose(f);
+  EXPECT_EQ(read_token_file(path), "0123456789abcdefXYZ");
+  std::remove(path.c_str());
+  ::rmdir(dir);
+}
+
+}  // namespace
+}  // namespace contourd::hmi

@@ -1,0 +1,216 @@
+// The HMI's pure parts: access rules, the feed's bookkeeping, the JSON it streams.
+#include <gtest/gtest.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+#include <sstream>
+
+#include "access.hpp"
+#include "contourd/hmi/feed.hpp"
+#include "contourd/hmi/settings_board.hpp"
+#include "messages.hpp"
+
+namespace contourd::hmi {
+namespace {
+
+using runtime::Fault;
+using runtime::State;
+using runtime::TelemetryRecord;
+
+boost::property_tree::ptree parse(const std::string& json) {
+  std::istringstream in(json);
+  boost::property_tree::ptree tree;
+  boost::property_tree::read_json(in, tree);  // throws on anything that is not JSON
+  return tree;
+}
+
+TEST(HmiAccess, TokenMatchesOnlyItself) {
+  const std::string token = "s3cret-token-0123456789";
+  EXPECT_TRUE(token_matches(token, token));
+  EXPECT_FALSE(token_matches("", token));
+  EXPECT_FALSE(token_matches(token.substr(0, token.size() - 1), token));
+  EXPECT_FALSE(token_matches(token + "x", token));
+  std::string last = token;
+  last.back() = 'X';
+  EXPECT_FALSE(token_matches(last, token));
+  std::string first = token;
+  first.front() = 'S';
+  EXPECT_FALSE(token_matches(first, token));
+  EXPECT_FALSE(token_matches("anything", ""));  // no token: nothing matches
+}
+
+TEST(HmiAccess, SameOriginIsThisHostOverHttp) {
+  EXPECT_TRUE(same_origin("", "127.0.0.1:8080"));  // curl: no Origin
+  EXPECT_TRUE(same_origin("http://127.0.0.1:8080", "127.0.0.1:8080"));
+  EXPECT_FALSE(same_origin("http://evil.example", "127.0.0.1:8080"));
+  EXPECT_FALSE(same_origin("http://127.0.0.1:8081", "127.0.0.1:8080"));
+  EXPECT_FALSE(same_origin("https://127.0.0.1:8080", "127.0.0.1:8080"));
+  EXPECT_FALSE(same_origin("http://127.0.0.1:8080.evil", "127.0.0.1:8080"));
+  EXPECT_FALSE(same_origin("null", "127.0.0.1:8080"));
+  EXPECT_FALSE(same_origin("http://", ""));
+}
+
+TEST(HmiAccess, RateLimitSlides) {
+  RateLimit limit(3, std::chrono::seconds(10));
+  const Clock::time_point t0{};
+  EXPECT_TRUE(limit.allow(t0));
+  EXPECT_TRUE(limit.allow(t0 + std::chrono::seconds(1)));
+  EXPECT_TRUE(limit.allow(t0 + std::chrono::seconds(2)));
+  EXPECT_FALSE(limit.allow(t0 + std::chrono::seconds(3)));
+  EXPECT_FALSE(limit.allow(t0 + std::chrono::milliseconds(9999)));
+  EXPECT_TRUE(limit.allow(t0 + std::chrono::seconds(10)));  // the first one has left the window
+  EXPECT_FALSE(limit.allow(t0 + std::chrono::seconds(10)));
+}
+
+TEST(HmiAccess, LogLimitCountsWhatItHolds) {
+  LogLimit log(std::chrono::seconds(10));
+  const Clock::time_point t0{};
+  EXPECT_TRUE(log.allow(t0));
+  EXPECT_EQ(log.suffix(), "");
+  for (int i = 0; i < 41; ++i) EXPECT_FALSE(log.allow(t0 + std::chrono::seconds(1)));
+  EXPECT_TRUE(log.allow(t0 + std::chrono::seconds(10)));
+  EXPECT_EQ(log.suffix(), " (41 more like it since the last line)");
+  EXPECT_EQ(log.suffix(), "");
+}
+
+TelemetryRecord record(std::uint64_t cycle, State state, Fault fault = Fault::none) {
+  TelemetryRecord r;
+  r.cycle = cycle;
+  r.t_s = 0.15 * static_cast<double>(cycle);
+  r.state = state;
+  r.fault = fault;
+  r.synced = true;
+  return r;
+}
+
+TEST(HmiFeed, KnowsWhenTheFaultLatched) {
+  Feed feed;
+  EXPECT_EQ(feed.latest().records, 0u);
+  feed.record(record(0, State::running));
+  feed.record(record(1, State::fault, Fault::sensor_stuck));
+  feed.record(record(2, State::fault, Fault::sensor_stuck));
+  Sample s = feed.latest();
+  EXPECT_EQ(s.records, 3u);
+  EXPECT_TRUE(s.fault_latched);
+  EXPECT_EQ(s.fault_cycle, 1u);
+  EXPECT_DOUBLE_EQ(s.fault_t_s, 0.15);
+  feed.record(record(3, State::ready));
+  EXPECT_FALSE(feed.latest().fault_latched);
+  feed.record(record(4, State::fault, Fault::link_down));
+  s = feed.latest();
+  EXPECT_EQ(s.fault_cycle, 4u);  // a new latch, a new time
+  EXPECT_EQ(s.last.fault, Fault::link_down);
+}
+
+TEST(HmiFeed, KeepsTheWorstLatenessOfTheLastSecondAndTheOverruns) {
+  Feed feed;
+  TelemetryRecord r = record(0, State::running);
+  r.late_us = 900;
+  feed.record(r);
+  r = record(1, State::running);
+  r.late_us = 100;
+  r.overrun = true;
+  feed.record(r);
+  EXPECT_DOUBLE_EQ(feed.latest().late_max_ms, 0.9);
+  EXPECT_EQ(feed.latest().overruns, 1u);
+  // 1.5 s later the 900 us are in the previous window: still counted; 3 s later gone.
+  r = record(10, State::running);
+  r.late_us = 50;
+  feed.record(r);
+  EXPECT_DOUBLE_EQ(feed.latest().late_max_ms, 0.9);
+  r = record(20, State::running);
+  r.late_us = 20;
+  feed.record(r);
+  EXPECT_DOUBLE_EQ(feed.latest().late_max_ms, 0.05);
+  r = record(21, State::running);
+  r.synced = false;  // a cycle that timed out has no lateness
+  r.late_us = 5000;
+  feed.record(r);
+  EXPECT_DOUBLE_EQ(feed.latest().late_max_ms, 0.05);
+}
+
+TEST(HmiFeed, RemembersTheRecordThatTookARequest) {
+  Feed feed;
+  TelemetryRecord r = record(5, State::ready);
+  r.reset_requested = true;
+  feed.record(r);
+  feed.record(record(6, State::running));
+  feed.record(record(7, State::running));
+  // The buffer shows cycle 7, but the reset's outcome (cycle 5) is kept beside it.
+  const Sample s = feed.latest();
+  EXPECT_EQ(s.last.cycle, 7u);
+  EXPECT_EQ(s.reset_taken.record, 1u);
+  EXPECT_EQ(s.reset_taken.at.cycle, 5u);
+  EXPECT_EQ(s.reset_taken.at.state, State::ready);
+  EXPECT_EQ(s.stop_taken.record, 0u);
+}
+
+TEST(HmiMessages, StringsAreEscaped) {
+  EXPECT_EQ(json_string("a\"b\\c\nd\te\x01"), "\"a\\\"b\\\\c\\nd\\te\\u0001\"");
+  EXPECT_EQ(parse("{\"k\":" + json_string("line 1\nline \"2\"") + "}").get<std::string>("k"),
+            "line 1\nline \"2\"");
+}
+
+TEST(HmiMessages, SampleCarriesWhatThePageShows) {
+  Feed feed;
+  TelemetryRecord r = record(1, State::running);
+  feed.record(r);
+  r = record(2, State::fault, Fault::contact_lost);
+  r.dz_mm = -1.25;
+  r.setpoint_theta_y_deg = 2;
+  r.s = 0.5;
+  r.set_speed_mm_s = 75;
+  r.speed_mm_s = 37.5;
+  r.fault_now = Fault::contact_lost;
+  r.robot_seq = 42;
+  r.link_connected = true;
+  feed.record(r);
+  const auto tree = parse(sample_message(feed.latest(), 150));
+  EXPECT_EQ(tree.get<std::string>("type"), "sample");
+  EXPECT_EQ(tree.get<std::string>("state"), "fault");
+  EXPECT_EQ(tree.get<std::string>("fault"), "contact_lost");
+  EXPECT_EQ(tree.get<std::string>("fault_now"), "contact_lost");
+  EXPECT_EQ(tree.get<int>("fault_cycle"), 2);
+  EXPECT_DOUBLE_EQ(tree.get<double>("fault_t_s"), 0.3);
+  EXPECT_DOUBLE_EQ(tree.get<double>("dz_mm"), -1.25);
+  EXPECT_DOUBLE_EQ(tree.get<double>("setpoint_theta_y_deg"), 2);
+  EXPECT_DOUBLE_EQ(tree.get<double>("s"), 0.5);
+  EXPECT_DOUBLE_EQ(tree.get<double>("set_speed_mm_s"), 75);
+  EXPECT_DOUBLE_EQ(tree.get<double>("speed_mm_s"), 37.5);
+  EXPECT_EQ(tree.get<int>("robot_seq"), 42);
+  EXPECT_EQ(tree.get<std::string>("link_connected"), "true");
+  EXPECT_DOUBLE_EQ(tree.get<double>("period_ms"), 150);
+}
+
+TEST(HmiMessages, SettingsAndStateAreJson) {
+  control::AxisGains g;
+  g.dz.P = 0.3;
+  g.theta_x.I = 0.05;
+  g.theta_y.setpoint = -2;
+  SettingsBoard board(g);
+  board.reload_refused("config.yaml is invalid:\nt.yaml:3:4: control.dz.P: \"x\" is not a number");
+  const SettingsView v = board.view();
+  EXPECT_EQ(v.version, 1u);
+  const auto settings = parse(settings_message(v));
+  EXPECT_DOUBLE_EQ(settings.get<double>("gains.dz.kp"), 0.3);
+  EXPECT_DOUBLE_EQ(settings.get<double>("gains.theta_x.ki"), 0.05);
+  EXPECT_DOUBLE_EQ(settings.get<double>("gains.theta_y.setpoint"), -2);
+  EXPECT_EQ(settings.get<std::string>("reload.status"), "refused");
+  EXPECT_NE(settings.get<std::string>("reload.message").find("\"x\" is not a number"),
+            std::string::npos);
+  EXPECT_NE(settings.get<std::string>("reload.at").find("UTC"), std::string::npos);
+
+  ServerOptions o;
+  o.version = "1.2.3";
+  const auto empty = parse(state_message(o, Sample{}, v));
+  EXPECT_EQ(empty.get<std::string>("sample"), "null");
+  EXPECT_EQ(empty.get<std::string>("info.actions_enabled"), "false");  // no token: read-only
+  o.token = "0123456789abcdef";
+  EXPECT_EQ(parse(info_message(o)).get<std::string>("actions_enabled"), "true");
+  board.reload_accepted(control::AxisGains{}, "reloaded");
+  EXPECT_EQ(parse(settings_message(board.view())).get<std::string>("reload.status"), "accepted");
+  EXPECT_DOUBLE_EQ(parse(settings_message(board.view())).get<double>("gains.dz.kp"), 0);
+}
+
+}  // namespace
+}  // namespace contourd::hmi
