@@ -17,8 +17,8 @@ import traceback
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from bench_lib import (commands, control_cost, goals, machine, report_md, resources,  # noqa: E402
-                       schema, sweep, sync_latency, wakeup)
+from bench_lib import (commands, control_cost, goals, hmi_load, machine, report_md,  # noqa: E402
+                       resources, schema, sweep, sync_latency, wakeup)
 from bench_lib import daemon_rig  # noqa: E402
 from bench_lib.daemon_rig import BenchError  # noqa: E402
 
@@ -102,6 +102,8 @@ def main():
         daemon_runs))
     report["profile"] = _guarded("3b syscalls per cycle", lambda: sync_latency.profile(
         log, repo, build, os.path.join(work, "profile"), a.quick, robot_fifo))
+    report["hmi_load"] = _guarded("3c operator page load", lambda: hmi_load.measure(
+        log, repo, build, os.path.join(work, "hmi_load"), a.quick, robot_fifo))
     report["resources"] = _guarded("4 resources", lambda: resources.measure(
         log, repo, build, os.path.join(work, "resources"), a.quick, robot_fifo, daemon_runs))
     report["speed_sweep"] = _guarded("5 speed sweep", lambda: sweep.measure(

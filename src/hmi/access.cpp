@@ -40,8 +40,7 @@ bool LogLimit::allow(Clock::time_point now) {
 
 std::string LogLimit::suffix() {
   if (held_at_allow_ == 0) return "";
-  const std::string s =
-      " (" + std::to_string(held_at_allow_) + " more like it since the last line)";
+  std::string s = " (" + std::to_string(held_at_allow_) + " more like it since the last line)";
   held_at_allow_ = 0;
   return s;
 }

@@ -107,7 +107,7 @@ void HttpSession::handle(Request&& req) {
     }
     stream_.expires_never();
     std::make_shared<WsSession>(std::move(stream_), server_, std::move(slot_), peer_)
-        ->start(std::move(req));
+        ->start(req);  // Beast builds the response from it at once
     return;
   }
   constexpr std::string_view action_prefix = "/api/action/";

@@ -109,11 +109,18 @@ Server::Server(const ServerOptions& options, Feed& feed, SettingsBoard& settings
 
 Server::~Server() {
   Impl& s = *impl_;
-  net::dispatch(s.io, [&s] { s.close_all(); });
-  // Sessions still closing get a moment; then the loop stops regardless.
-  net::steady_timer grace(s.io, std::chrono::milliseconds(200));
-  grace.async_wait([&s](boost::system::error_code) { s.io.stop(); });
-  s.thread.join();
+  try {
+    net::dispatch(s.io, [&s] { s.close_all(); });
+    // Sessions still closing get a moment; then the loop stops regardless.
+    net::steady_timer grace(s.io, std::chrono::milliseconds(200));
+    grace.async_wait([&s](boost::system::error_code) { s.io.stop(); });
+    s.thread.join();
+  } catch (const std::exception& e) {
+    // Nothing a destructor can do but stop the loop and say so.
+    spdlog::error("hmi: stopping the server: {}", e.what());
+    s.io.stop();
+    if (s.thread.joinable()) s.thread.join();
+  }
 }
 
 std::uint16_t Server::port() const { return impl_->bound_port; }

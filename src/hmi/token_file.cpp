@@ -17,7 +17,7 @@ std::string read_token_file(const std::string& path) {
   std::getline(in, line);
   const std::size_t first = line.find_first_not_of(" \t\r");
   const std::size_t last = line.find_last_not_of(" \t\r");
-  const std::string token =
+  std::string token =
       first == std::string::npos ? std::string() : line.substr(first, last - first + 1);
   // Short tokens are guessed; 16 characters is the least that is not (the action rate is
   // limited too, but only across the whole server).

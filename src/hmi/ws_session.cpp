@@ -15,7 +15,7 @@ WsSession::~WsSession() {
   if (counted_) server_.counters.clients_open--;
 }
 
-void WsSession::start(beast::http::request<beast::http::string_body> request) {
+void WsSession::start(const beast::http::request<beast::http::string_body>& request) {
   beast::get_lowest_layer(ws_).expires_never();  // the websocket keeps its own timeouts
   boost::system::error_code ignored;
   beast::get_lowest_layer(ws_).socket().set_option(

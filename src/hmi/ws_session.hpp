@@ -22,7 +22,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
             std::string peer);
   ~WsSession();
   /// Completes the handshake of `request` (an upgrade already checked by the HTTP session).
-  void start(boost::beast::http::request<boost::beast::http::string_body> request);
+  void start(const boost::beast::http::request<boost::beast::http::string_body>& request);
   /// Queues `message`; drops the client when its queue is full.
   void send(const std::shared_ptr<const std::string>& message);
   void close();

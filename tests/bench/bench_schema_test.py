@@ -94,6 +94,18 @@ class SchemaTest(unittest.TestCase):
         doc["profile"]["status"] = "skipped"
         self.assert_rejected(doc, "profile.status")
 
+    def test_the_page_load_part_is_optional_and_checked_when_present(self):
+        doc = valid_report()
+        self.assertNotIn("hmi_load", schema.check(doc))  # a report from before the page
+        doc["hmi_load"] = {"status": "ok", "ratio_p99": 1.05, "noise_p99": 1.2, "runs": [
+            {"clients": 0, "sync_to_send_us": summary(80)},
+            {"clients": 50, "sync_to_send_us": summary(84)}]}
+        self.assertEqual(schema.check(doc)["hmi_load"], "ok")
+        del doc["hmi_load"]["ratio_p99"]
+        self.assert_rejected(doc, "hmi_load.ratio_p99: missing")
+        doc["hmi_load"] = {"status": "ok", "ratio_p99": 1.0, "noise_p99": 1.0, "runs": []}
+        self.assert_rejected(doc, "hmi_load.runs: empty")
+
     def test_failed_part_is_reported_as_failed(self):
         doc = valid_report()
         doc["wakeup"] = {"status": "failed", "reason": "cyclictest gave no usable JSON"}

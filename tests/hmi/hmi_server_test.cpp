@@ -180,7 +180,7 @@ std::string with_token(const std::string& t = token) { return "X-Contourd-Token:
 
 class HmiServer : public ::testing::Test {
  protected:
-  void start(ServerOptions options = test_options()) {
+  void start(const ServerOptions& options = test_options()) {
     server_ = std::make_unique<Server>(options, feed_, board_, cycle_);
     port_ = server_->port();
     ASSERT_NE(port_, 0);
@@ -420,6 +420,7 @@ TEST_F(HmiServer, ConnectionsBeyondTheLimitAreClosed) {
   o.idle_timeout_s = 30;
   start(o);
   std::vector<int> held;
+  held.reserve(10);
   for (int i = 0; i < 10; ++i) held.push_back(connect_to(port_));
   ASSERT_TRUE(eventually([&] { return counters().connections_open.load() == 10; }));
   const int extra = connect_to(port_);

@@ -194,6 +194,23 @@ def _sync(p):
     return text
 
 
+def _hmi_load(h):
+    head = "### The operator's page under load\n\n"
+    if h is None:
+        return head + "Not measured (a report from before the page).\n"
+    if h["status"] != "ok":
+        return head + _not_ok(h)
+    rows = [(x["name"], x["clients"], x["client_bytes"], _pct(x["sync_to_send_us"]),
+             x["overruns_in_window"]) for x in h["runs"]]
+    return head + (f"Sync-to-command at {h['period_ms']:g} ms (robot sync, paced stand-in, "
+                   f"{h['cycles']} cycles a run) with the page on, alternately with no client "
+                   f"and with {h['clients']} WebSocket clients streaming it. The page's cost, "
+                   f"mean p99 with clients over mean p99 without: **{h['ratio_p99']:g}**; this "
+                   f"machine's noise, the larger spread between the two runs of one kind: "
+                   f"{h['noise_p99']:g}.\n\n") + _table(
+        ("run", "clients", "bytes the clients got", "p50 / p99 / max µs", "overruns"), rows)
+
+
 def _profile(p):
     head = "### System calls per cycle\n\n"
     if p["status"] != "ok":
@@ -352,6 +369,7 @@ def render(r):
         _control_cost(r["control_cost"]),
         _wakeup(r["wakeup"]),
         _sync(r["sync_to_command"]),
+        _hmi_load(r.get("hmi_load")),
         _profile(r["profile"]),
         _resources(r["resources"]),
         _sweep(r["speed_sweep"]),
@@ -481,6 +499,18 @@ def summary_rows(r):
                 rows.append((f"sync-to-command at {period_ms:g} ms, sync: "
                              f"{SOURCE_NAMES.get(key, key)}; p50 / p99 / max µs (budget "
                              f"{s['budget_us']})", _pct(src["sync_to_send_us"])))
+    h = r.get("hmi_load")
+    if h and h["status"] == "ok":
+        for n in (0, h["clients"]):
+            p99s = [x["sync_to_send_us"]["p99"] for x in h["runs"] if x["clients"] == n]
+            rows.append((f"sync-to-command at {h['period_ms']:g} ms with the operator's page "
+                         f"on, {n} WebSocket clients: p99 µs per run",
+                         " / ".join(str(v) for v in p99s)))
+        rows.append((f"the page's cost: p99 with {h['clients']} clients / p99 with none "
+                     "(this machine's noise: the larger spread between runs of one kind)",
+                     f"{h['ratio_p99']:g} (noise {h['noise_p99']:g})"))
+    elif h:
+        rows.append(("operator page load", h["status"].replace("_", " ")))
     p = r["profile"]
     if p["status"] == "ok":
         rows.append(("system calls per cycle (cycle thread)", p["syscalls_per_cycle"]))

@@ -158,5 +158,17 @@ def check(doc):
         statuses[part] = _status(doc, part)
         if statuses[part] == "ok":
             _part_ok(doc, part, statuses)
+    # Optional: reports before issue 15 have no page to load.
+    if "hmi_load" in doc:
+        statuses["hmi_load"] = _status(doc, "hmi_load")
+        if statuses["hmi_load"] == "ok":
+            _number(doc, "hmi_load.ratio_p99")
+            _number(doc, "hmi_load.noise_p99")
+            runs = _get(doc, "hmi_load.runs")
+            if not runs:
+                raise SchemaError("hmi_load.runs: empty")
+            for i in range(len(runs)):
+                _number(doc, f"hmi_load.runs.{i}.clients")
+                _summary(doc, f"hmi_load.runs.{i}.sync_to_send_us")
     _numbers_everywhere(doc)
     return statuses

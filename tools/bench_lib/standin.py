@@ -10,10 +10,11 @@ ROBOT_FIFO_PRIORITY = 70  # below the daemon's 80: the stand-in never delays the
 
 def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, sync_source, cycles,
         robot_fifo, strace=False, note="", cpu_dma_latency_us=-1, count_heap=False, window=None,
-        interface="socket"):
+        interface="socket", hmi_listen='""'):
     """The daemon always asks for SCHED_FIFO 80 and locked memory (and warns when refused);
     robot_fifo: run the stand-in SCHED_FIFO too (when this user may). interface "egm": the daemon
-    listens for paced_egm_robot's EgmRobot messages (sync_source robot: each is the sync)."""
+    listens for paced_egm_robot's EgmRobot messages (sync_source robot: each is the sync).
+    hmi_listen: the operator page's hmi.listen ('""': off)."""
     sysfs = os.path.join(workdir, "sysfs")
     daemon_config.write_sysfs_tree(sysfs)
 
@@ -24,7 +25,7 @@ def run(log, part, build_dir, workdir, *, name, period_s, sync_delay_s, sync_sou
                                          sync_source=sync_source, port=port, sysfs_root=sysfs,
                                          csv_path=csv_path, realtime=True,
                                          cpu_dma_latency_us=cpu_dma_latency_us,
-                                         egm_port=egm_port)
+                                         egm_port=egm_port, hmi_listen=hmi_listen)
 
     if interface == "egm":
         robot = "egm"

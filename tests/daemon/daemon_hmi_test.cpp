@@ -1,0 +1,231 @@
+// The operator's page served by the real daemon, under abuse (issue 15): while the test drives
+// the cycle in lockstep, 50 WebSocket clients stream, one never reads, and a stream of
+// malformed, oversized and traversal requests arrives. Every cycle must still be answered, the
+// daemon must stay up and stop cleanly, and its log must stay short.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "daemon_env.hpp"
+
+namespace contourd::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using fakes::DaemonProcess;
+
+int connect_to(std::uint16_t port, int receive_buffer = 0) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (receive_buffer > 0) {
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
+  }
+  timeval tv{10, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// The answer to `raw`, read until the daemon closes (10 s at most).
+std::string talk(std::uint16_t port, const std::string& raw) {
+  const int fd = connect_to(port);
+  if (fd < 0) return "";
+  ::send(fd, raw.data(), raw.size(), MSG_NOSIGNAL);
+  std::string got;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) got.append(buf, n);
+  ::close(fd);
+  return got;
+}
+
+int status_of(const std::string& r) { return r.size() >= 12 ? std::atoi(r.c_str() + 9) : 0; }
+
+/// A WebSocket opened by hand; returns the socket once the 101 has been read.
+int open_websocket(std::uint16_t port, int receive_buffer = 0) {
+  const int fd = connect_to(port, receive_buffer);
+  const std::string upgrade =
+      "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+      "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n";
+  ::send(fd, upgrade.data(), upgrade.size(), MSG_NOSIGNAL);
+  char head[12];
+  if (::recv(fd, head, sizeof head, MSG_WAITALL) != sizeof head ||
+      std::string(head, sizeof head) != "HTTP/1.1 101") {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+class DaemonHmiTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fakes::make_temp_dir("contourd-daemon-hmi");
+    config_path_ = dir_ + "/contourd.yaml";
+    robot_.send_manually();
+  }
+
+  void write_config(const std::string& listen) {
+    fakes::write_file(config_path_, daemon_yaml(tool_.tree.root(), robot_.port(),
+                                                dir_ + "/telemetry.csv", {{"hmi.listen", listen}}));
+  }
+
+  /// One lockstep cycle; false when the daemon sent no command for it.
+  bool cycle() {
+    tool_.set(0.5, 0.0, 0.0);
+    protocol::StatusFrame st{};
+    st.seq = last_seq_;
+    st.flags = protocol::status_moving;
+    const std::size_t want = robot_.command_count() + 1;
+    if (!robot_.send_status(st) || !robot_.wait_for_commands(want, 5s)) return false;
+    last_seq_ = robot_.commands().back().frame.seq;
+    return true;
+  }
+
+  fakes::FakeRobotServer robot_;
+  ToolFake tool_;
+  std::string dir_, config_path_;
+  std::uint32_t last_seq_ = 0;
+};
+
+TEST_F(DaemonHmiTest, AbuseCostsTheCycleNothingAndTheLogLittle) {
+  write_config("127.0.0.1:0");
+  DaemonProcess daemon(fakes::contourd_binary(), {"--config", config_path_}, dir_);
+  ASSERT_TRUE(robot_.wait_for_connections(1, 5s)) << daemon.stderr_text();
+  std::smatch m;
+  std::uint16_t port = 0;
+  for (int i = 0; i < 100 && port == 0; ++i) {
+    const std::string err = daemon.stderr_text();
+    if (std::regex_search(err, m, std::regex(R"(HMI at http://127\.0\.0\.1:(\d+)/)"))) {
+      port = static_cast<std::uint16_t>(std::stoi(m[1]));
+    } else {
+      std::this_thread::sleep_for(50ms);
+    }
+  }
+  ASSERT_NE(port, 0) << daemon.stderr_text();
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(cycle());
+
+  std::vector<int> clients;
+  clients.reserve(50);
+  for (int i = 0; i < 50; ++i) clients.push_back(open_websocket(port));
+  for (const int fd : clients) ASSERT_GE(fd, 0);
+  const int stalled = open_websocket(port, 2048);  // never read from again
+  ASSERT_GE(stalled, 0);
+
+  // The 50 read everything on one thread, counting bytes; the abuser sends junk on another.
+  std::atomic<bool> quit{false};
+  std::vector<std::size_t> bytes(clients.size(), 0);
+  std::thread readers([&] {
+    std::vector<pollfd> fds;
+    fds.reserve(clients.size());
+    for (const int fd : clients) fds.push_back(pollfd{fd, POLLIN, 0});
+    char buf[8192];
+    while (!quit.load()) {
+      if (::poll(fds.data(), fds.size(), 50) <= 0) continue;
+      for (std::size_t i = 0; i < fds.size(); ++i) {
+        if ((fds[i].revents & POLLIN) == 0) continue;
+        const ssize_t n = ::recv(fds[i].fd, buf, sizeof buf, MSG_DONTWAIT);
+        if (n > 0) bytes[i] += static_cast<std::size_t>(n);
+      }
+    }
+  });
+  std::atomic<int> answered{0};
+  std::thread abuser([&] {
+    const std::vector<std::string> junk{
+        "GET /../../../../etc/passwd HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
+        "GET /%2e%2e/%2e%2e/etc/shadow HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
+        "GET / HTTP/1.1\r\nHost: x\r\nX-Pad: " + std::string(30000, 'a') + "\r\n\r\n",
+        "POST /api/action/stop HTTP/1.1\r\nHost: x\r\nContent-Length: 999999\r\n\r\n",
+        std::string("\x16\x03\x01\x00\xff\x01\x00\x00\xfb\x03\x03\r\n\r\n", 15),
+        std::string("POST /api/action/stop HTTP/1.1\r\nHost: x\r\nConnection: close\r\n") +
+            "X-Contourd-Token: guess\r\nContent-Length: 0\r\n\r\n"};
+    for (int i = 0; !quit.load(); ++i) {
+      const int s = status_of(talk(port, junk[i % junk.size()]));
+      if (s == 400 || s == 403 || s == 404 || s == 413 || s == 431) answered++;
+    }
+  });
+
+  // At least 3 s of cycles, 10 ms apart (a lockstep robot can go much faster than the page's
+  // 20 Hz; the clients must have had time to stream).
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  for (int k = 0; k < 150 || std::chrono::steady_clock::now() < until; ++k) {
+    ASSERT_TRUE(cycle()) << "cycle " << k << "\n" << daemon.stderr_text();
+    std::this_thread::sleep_for(10ms);
+  }
+  quit.store(true);
+  abuser.join();
+  readers.join();
+
+  EXPECT_TRUE(daemon.running());
+  EXPECT_GE(answered.load(), 50);
+  // Ten samples of several hundred bytes at least (3 s at up to 20 a second).
+  for (std::size_t i = 0; i < bytes.size(); ++i) EXPECT_GT(bytes[i], 5000u) << "client " << i;
+  // A page still loads; the read-only daemon refused every action (no token file).
+  EXPECT_EQ(status_of(talk(port, "GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")), 200);
+  for (const int fd : clients) ::close(fd);
+  ::close(stalled);
+  daemon.signal(SIGTERM);
+  ASSERT_EQ(daemon.wait(10s), 0) << daemon.stderr_text();
+
+  const std::string log = daemon.stderr_text();
+  std::size_t hmi_lines = 0;
+  for (std::size_t at = log.find("hmi: "); at != std::string::npos;
+       at = log.find("hmi: ", at + 1)) {
+    ++hmi_lines;
+  }
+  // Hundreds of bad requests, 20 refused guesses at most (the action rate), one line a kind per
+  // 10 s for the rest.
+  EXPECT_LE(hmi_lines, 30u) << log;
+  EXPECT_EQ(log.find("action stop done"), std::string::npos) << "nothing may stop it: " << log;
+}
+
+TEST_F(DaemonHmiTest, APortInUseOrABadTokenFileStopsTheStartWithOneClearError) {
+  const int held = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(held, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(::listen(held, 1), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(held, reinterpret_cast<sockaddr*>(&a), &len);
+  const std::string listen = "127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+  write_config(listen);
+  {
+    DaemonProcess daemon(fakes::contourd_binary(), {"--config", config_path_}, dir_);
+    EXPECT_EQ(daemon.wait(10s), 1);
+    EXPECT_NE(daemon.stderr_text().find("hmi.listen " + listen +
+                                        ": cannot listen: Address already in use"),
+              std::string::npos)
+        << daemon.stderr_text();
+  }
+  ::close(held);
+  fakes::write_file(
+      config_path_,
+      daemon_yaml(tool_.tree.root(), robot_.port(), dir_ + "/telemetry.csv",
+                  {{"hmi.listen", "127.0.0.1:0"}, {"hmi.token_file", dir_ + "/no-such.token"}}));
+  DaemonProcess daemon(fakes::contourd_binary(), {"--config", config_path_}, dir_);
+  EXPECT_EQ(daemon.wait(10s), 1);
+  EXPECT_NE(daemon.stderr_text().find("hmi.token_file " + dir_ +
+                                      "/no-such.token: cannot read: No such file or directory"),
+            std::string::npos)
+      << daemon.stderr_text();
+}
+
+}  // namespace
+}  // namespace contourd::testing
