@@ -85,6 +85,7 @@ std::string sections_needing_restart(const config::Config& running, const config
   note(next.robot != running.robot, "robot");
   note(next.sync != running.sync, "sync");
   note(next.telemetry != running.telemetry, "telemetry");
+  note(next.hmi != running.hmi, "hmi");
   note(next.safety != running.safety, "safety");
   note(next.realtime != running.realtime, "realtime");
   note(next.test_signal != running.test_signal, "test_signal");

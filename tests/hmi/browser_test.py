@@ -221,12 +221,12 @@ def main():
         assert page.text("connection") == "connected", page.text("connection")
         assert page.text("dry-run") == "LIVE", page.text("dry-run")
 
-        # The plots move: new samples, and the dz plot's pixels change.
+        # The plots move: new samples arrive and the dz plot's pixels change (waited for, not
+        # timed: a busy machine only makes it slower).
         before = page.eval("[window.hmi.received, document.getElementById('plot-dz').toDataURL()]")
-        time.sleep(2.5)
+        page.wait(f"window.hmi.received >= {before[0] + 8}", "8 more samples", 30)
         after = page.eval("[window.hmi.received, document.getElementById('plot-dz').toDataURL()]")
-        assert after[0] >= before[0] + 8, f"samples received {before[0]} -> {after[0]} in 2.5 s"
-        assert after[1] != before[1], "the dz plot did not change in 2.5 s"
+        assert after[1] != before[1], "the dz plot did not change over 8 samples"
 
         # A real fault: the robot's frames held back for 1.5 s (sync.timeout_s is 0.5 s).
         staller.stall(1.5)
