@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "daemon_env.hpp"
+#include "raw_http.hpp"
 
 namespace contourd::testing {
 namespace {
@@ -25,53 +26,9 @@ namespace {
 using namespace std::chrono_literals;
 using fakes::DaemonProcess;
 
-int connect_to(std::uint16_t port, int receive_buffer = 0) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (receive_buffer > 0) {
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-  }
-  timeval tv{10, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-/// The answer to `raw`, read until the daemon closes (10 s at most).
-std::string talk(std::uint16_t port, const std::string& raw) {
-  const int fd = connect_to(port);
-  if (fd < 0) return "";
-  ::send(fd, raw.data(), raw.size(), MSG_NOSIGNAL);
-  std::string got;
-  char buf[4096];
-  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) got.append(buf, n);
-  ::close(fd);
-  return got;
-}
-
-int status_of(const std::string& r) { return r.size() >= 12 ? std::atoi(r.c_str() + 9) : 0; }
-
-/// A WebSocket opened by hand; returns the socket once the 101 has been read.
-int open_websocket(std::uint16_t port, int receive_buffer = 0) {
-  const int fd = connect_to(port, receive_buffer);
-  const std::string upgrade =
-      "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-      "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n";
-  ::send(fd, upgrade.data(), upgrade.size(), MSG_NOSIGNAL);
-  char head[12];
-  if (::recv(fd, head, sizeof head, MSG_WAITALL) != sizeof head ||
-      std::string(head, sizeof head) != "HTTP/1.1 101") {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
+using fakes::open_websocket;
+using fakes::status_of;
+using fakes::talk;
 
 class DaemonHmiTest : public ::testing::Test {
  protected:

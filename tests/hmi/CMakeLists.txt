@@ -1,7 +1,7 @@
 # The operator's web page: its pure parts, the server over real sockets (abuse included), and the
 # page in a real browser against the daemon and the virtual cell.
 contourd_test(hmi_test hmi_unit_test.cpp hmi_server_test.cpp LIBS contourd_hmi)
-target_include_directories(hmi_test PRIVATE ${CMAKE_SOURCE_DIR}/src/hmi)
+target_include_directories(hmi_test PRIVATE ${CMAKE_SOURCE_DIR}/src/hmi ${CMAKE_SOURCE_DIR}/tests/fakes)
 
 if(CONTOURD_BUILD_CELL)
   add_test(NAME hmi.browser

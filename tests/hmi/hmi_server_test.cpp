@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "contourd/hmi/server.hpp"
+#include "raw_http.hpp"
 
 namespace contourd::hmi {
 namespace {
@@ -122,49 +123,10 @@ bool eventually(F done, std::chrono::milliseconds timeout = 20s) {
   return true;
 }
 
-int connect_to(std::uint16_t port, int receive_buffer = 0) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (receive_buffer > 0) {
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-  }
-  timeval tv{10, 0};  // no test read waits forever
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-/// Sends `raw` and reads until the server closes (or 10 s pass): the whole answer.
-std::string talk(std::uint16_t port, const std::string& raw) {
-  const int fd = connect_to(port);
-  if (fd < 0) return "";
-  ::send(fd, raw.data(), raw.size(), MSG_NOSIGNAL);
-  std::string got;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
-    got.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return got;
-}
-
-int status_of(const std::string& response) {
-  if (response.rfind("HTTP/1.", 0) != 0 || response.size() < 12) return 0;
-  return std::stoi(response.substr(9, 3));
-}
-
-std::string body_of(const std::string& response) {
-  const std::size_t end = response.find("\r\n\r\n");
-  return end == std::string::npos ? "" : response.substr(end + 4);
-}
+using fakes::body_of;
+using fakes::connect_to;
+using fakes::status_of;
+using fakes::talk;
 
 std::string get(std::uint16_t port, const std::string& target, const std::string& method = "GET") {
   return talk(port,
@@ -351,16 +313,8 @@ TEST_F(HmiServer, FiftyClientsAtOnceAllGetTheStream) {
 TEST_F(HmiServer, AClientThatNeverReadsIsDroppedAndTheOthersGoOn) {
   start();
   // The stalled one: a WebSocket handshake by hand, then never a read, with a small buffer.
-  const int stalled = connect_to(port_, 2048);
+  const int stalled = fakes::open_websocket(port_, 2048);
   ASSERT_GE(stalled, 0);
-  const std::string upgrade =
-      "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
-      "Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
-      "Sec-WebSocket-Version: 13\r\n\r\n";
-  ::send(stalled, upgrade.data(), upgrade.size(), MSG_NOSIGNAL);
-  char head[256];
-  ASSERT_GT(::recv(stalled, head, 12, 0), 0);
-  EXPECT_EQ(std::string(head, 12), "HTTP/1.1 101");
 
   net::io_context io;
   Client reader(io);
@@ -400,10 +354,7 @@ TEST_F(HmiServer, MalformedOversizedAndIdleRequestsAreAnsweredOrDropped) {
   ::close(idle);
   // A WebSocket from another site's page is refused.
   const std::string cross =
-      talk(port_,
-           "GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-           "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n"
-           "Origin: http://evil.example\r\n\r\n");
+      talk(port_, fakes::websocket_upgrade("Origin: http://evil.example\r\n"));
   EXPECT_EQ(status_of(cross), 403);
 
   // A flood of bad requests: each answered, the log bounded.

@@ -1,8 +1,9 @@
 """Part 3c: what the operator's page costs the cycle. Sync-to-command at 4 ms against the paced
 stand-in, the page on in every run, alternately with no client and with 50 WebSocket clients
-streaming it (the page's own load: the server pushes up to 20 samples a second to each), twice
-each in the same invocation; the spread between runs of one kind is this machine's noise, the
-ratio of the kinds the page's cost."""
+streaming it (the page's own load: the server pushes up to 20 samples a second to each), three
+times each in the same invocation. The page's cost is the ratio of the median p99s of the two
+kinds; this machine's noise is the spread (largest over smallest p99) between the runs without a
+client, which differ in nothing but the moment they ran."""
 import os
 import re
 import select
@@ -71,10 +72,11 @@ class Clients:
 
 
 def measure(log, repo, build_dir, workdir, quick, robot_fifo):
-    cycles = 1000 if quick else 5000
+    cycles = 1000 if quick else 3000
     period_s, delay_s = cell_rig.preset_timing(repo, "egm")
     runs = []
-    for i, clients in enumerate((0, CLIENTS, 0, CLIENTS)):
+    order = (0, CLIENTS) * (1 if quick else 3)
+    for i, clients in enumerate(order):
         run_dir = os.path.join(workdir, f"contourd-hmi-{clients}-clients-{i // 2 + 1}")
         load = Clients(clients, os.path.join(run_dir, "contourd.log"))
         r = standin.run(log, "hmi_load", build_dir, run_dir,
@@ -88,12 +90,11 @@ def measure(log, repo, build_dir, workdir, quick, robot_fifo):
         rows = daemon_rig.synced_rows(r["rows"])
         runs.append(dict(standin.run_summary(r), clients=clients, client_bytes=load.bytes,
                          sync_to_send_us=stats.summarize([x["sync_to_send_us"] for x in rows])))
-    p99 = {n: [r["sync_to_send_us"]["p99"] for r in runs if r["clients"] == n]
+    p99 = {n: sorted(r["sync_to_send_us"]["p99"] for r in runs if r["clients"] == n)
            for n in (0, CLIENTS)}
-    mean = {n: sum(v) / len(v) for n, v in p99.items()}
+    median = {n: v[len(v) // 2] for n, v in p99.items()}
+    quiet = p99[0]
     return {"status": "ok", "period_ms": period_s * 1e3, "cycles": cycles, "clients": CLIENTS,
-            "runs": runs,
-            # The page's cost: mean p99 with 50 clients over mean p99 with none.
-            "ratio_p99": round(mean[CLIENTS] / mean[0], 3) if mean[0] > 0 else 0,
-            # The machine's noise: the spread between the two runs of one kind.
-            "noise_p99": round(max(max(v) / min(v) for v in p99.values() if min(v) > 0), 3)}
+            "runs": runs, "median_p99_us": {str(n): v for n, v in median.items()},
+            "ratio_p99": round(median[CLIENTS] / median[0], 3) if median[0] > 0 else 0,
+            "noise_p99": round(quiet[-1] / quiet[0], 3) if quiet[0] > 0 else 0}

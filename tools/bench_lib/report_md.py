@@ -205,9 +205,9 @@ def _hmi_load(h):
     return head + (f"Sync-to-command at {h['period_ms']:g} ms (robot sync, paced stand-in, "
                    f"{h['cycles']} cycles a run) with the page on, alternately with no client "
                    f"and with {h['clients']} WebSocket clients streaming it. The page's cost, "
-                   f"mean p99 with clients over mean p99 without: **{h['ratio_p99']:g}**; this "
-                   f"machine's noise, the larger spread between the two runs of one kind: "
-                   f"{h['noise_p99']:g}.\n\n") + _table(
+                   f"median p99 with clients over median p99 without: **{h['ratio_p99']:g}**; "
+                   f"this machine's noise, largest over smallest p99 of the runs without a "
+                   f"client: {h['noise_p99']:g}.\n\n") + _table(
         ("run", "clients", "bytes the clients got", "p50 / p99 / max µs", "overruns"), rows)
 
 
@@ -506,8 +506,9 @@ def summary_rows(r):
             rows.append((f"sync-to-command at {h['period_ms']:g} ms with the operator's page "
                          f"on, {n} WebSocket clients: p99 µs per run",
                          " / ".join(str(v) for v in p99s)))
-        rows.append((f"the page's cost: p99 with {h['clients']} clients / p99 with none "
-                     "(this machine's noise: the larger spread between runs of one kind)",
+        rows.append((f"the page's cost: median p99 with {h['clients']} clients / median p99 with "
+                     "none (this machine's noise: largest / smallest p99 of the runs without a "
+                     "client)",
                      f"{h['ratio_p99']:g} (noise {h['noise_p99']:g})"))
     elif h:
         rows.append(("operator page load", h["status"].replace("_", " ")))
