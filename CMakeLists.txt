@@ -25,6 +25,12 @@ endif()
 if(CONTOURD_SANITIZE)
   add_compile_options(-fsanitize=${CONTOURD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CONTOURD_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 under -fsanitize reports boost::optional's storage inside Boost.Beast's parser and
+    # Boost.PropertyTree as maybe uninitialized (a false positive of the boost::optional kind,
+    # GCC bug 80635); the plain build keeps the warning, with -Werror in CI.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   if(CONTOURD_SANITIZE MATCHES "thread")
     # GCC warns that Boost.Asio's atomic_thread_fence is not instrumented by TSan.
     add_compile_options(-Wno-tsan)
