@@ -18,6 +18,11 @@ set(CONTOURD_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 't
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Installation (config/CMakeLists.txt): install() rules without a component of their own belong to
+# `contourd`, the package's; the virtual cell is the optional component `cell`.
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME contourd)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CONTOURD_WERROR)
   add_compile_options(-Werror)
@@ -65,6 +70,9 @@ function(contourd_room_headers target room)
 endfunction()
 
 add_subdirectory(src)
+add_subdirectory(config)
+# The .deb (tools/package): CPack, DEB generator.
+include(config/packaging.cmake)
 
 if(CONTOURD_BUILD_TESTS)
   enable_testing()

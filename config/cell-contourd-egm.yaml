@@ -125,6 +125,9 @@ hmi:
   listen: ""                 # no page in scenario runs (tools/demo --live turns it on)
   token_file: ""
 
+service:
+  lock_file: ""              # scenario runs: tools/harness sets one in the run's directory
+
 safety:
   max_step_mm: 1.0           # 250 mm/s over 4 ms, the socket module's MAX_SPEED_MM_S
   max_rotation_step_deg: 0.16  # both axes at once: 0.23 deg in 4 ms, 57 deg/s, within the

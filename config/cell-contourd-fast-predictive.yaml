@@ -134,6 +134,9 @@ hmi:
   listen: ""                 # no page in scenario runs (tools/demo --live turns it on)
   token_file: ""
 
+service:
+  lock_file: ""              # scenario runs: tools/harness sets one in the run's directory
+
 safety:
   max_step_mm: 5.0           # 250 mm/s over 20 ms: the module's MAX_SPEED_MM_S
   max_rotation_step_deg: 0.8  # both axes at once: 1.13 deg in 20 ms, within the module's

@@ -136,6 +136,9 @@ hmi:
   listen: ""                 # no page in scenario runs (tools/demo --live turns it on)
   token_file: ""
 
+service:
+  lock_file: ""              # scenario runs: tools/harness sets one in the run's directory
+
 safety:
   max_step_mm: 20.0          # the module's MAX_STEP_MM (rapid/ContourServer.mod)
   max_rotation_step_deg: 3.0 # its MAX_ROTATION_STEP_DEG; both at once 4.2 deg in 150 ms, within

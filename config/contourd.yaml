@@ -240,6 +240,20 @@ telemetry:
   queue_capacity: 4096       # Records buffered between the cycle and the writer; a full queue
                              # drops and counts; 16 to 1048576. default: 4096
   log_level: info            # trace | debug | info | warn | error. default: info
+  rotate_size_mb: 100        # Once the CSV holds this much (1 MB = 1000000 bytes, header
+                             # included) it is closed and rotated, logrotate style: X becomes
+                             # X.1, X.1 becomes X.2, ..., and a new X starts with the header; a
+                             # row is never split. On the logger thread, never on the cycle; a
+                             # failed rotation is logged and X started afresh, never left to
+                             # grow; a device (/dev/null) is not rotated. MB; more than 0, up to
+                             # 1000000 (no "unbounded": the telemetry must not fill the disk).
+                             # default: 100
+  keep_files: 10             # Rotated files kept besides the current one (X.1 newest ...
+                             # X.keep_files oldest); older ones are deleted; 0 = only X, started
+                             # afresh at each rotation. The CSVs take at most (keep_files + 1) x
+                             # rotate_size_mb (plus a row) on disk. 0 to 10000. default: 10
+  rotate_at_start: true      # At start, a non-empty CSV left by the previous run is rotated
+                             # (becomes X.1) instead of overwritten; true | false. default: true
 
 hmi:
   listen: 127.0.0.1:8080     # The operator's web page (src/hmi/README.md): ADDRESS:PORT, an IPv4
@@ -270,6 +284,14 @@ realtime:
   cpu_dma_latency_us: 0      # PM QoS: hold /dev/cpu_dma_latency at this many us while running, so
                              # idle CPUs wake fast (0: they poll; costs idle power); -1 to leave
                              # the system's setting alone. -1 to 1000000. default: -1
+
+service:
+  lock_file: /run/contourd/contourd.lock  # The single-instance lock: what stops a second daemon
+                             # on the same cell (two daemons would command one robot); the second
+                             # one exits with a message naming the running one (pid, config,
+                             # start time). An absolute path (its directory is created if
+                             # missing) | "" = no lock (tests and development only).
+                             # default: /run/contourd/contourd.lock
 
 test_signal:                 # Commissioning only (paper 5.1, static test): a square-wave set point.
   axis: none                 # none | dz | theta_x | theta_y. default: none (normal operation)

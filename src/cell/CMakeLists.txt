@@ -59,3 +59,5 @@ target_compile_definitions(contour-cell PRIVATE
   CONTOURD_CELL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
   CONTOURD_CELL_RAPID_MODULE="${CMAKE_SOURCE_DIR}/rapid/ContourServer.mod"
   CONTOURD_CELL_RAPID_EGM_MODULE="${CMAKE_SOURCE_DIR}/rapid/ContourEGM.mod")
+# Optional: `cmake --install build --component cell` (a plain install and the .deb leave it out).
+install(TARGETS contour-cell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cell EXCLUDE_FROM_ALL)

@@ -5,6 +5,7 @@
 #include <boost/asio/ip/address.hpp>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "contourd/vocabulary/control_mode.hpp"
 #include "contourd/yaml/joystick_script.hpp"
@@ -80,6 +81,8 @@ constexpr double max_link_timeout_s = 60.0;
 constexpr long long max_sdl_axis = 31;
 constexpr long long max_sdl_button = 63;
 constexpr long long max_iio_channel = 255;
+constexpr double max_rotate_size_mb = 1000000.0;  // 1 TB per file: beyond it, a typo
+constexpr long long max_keep_files = 10000;
 
 /// A value other keys are compared with; the comparison is skipped unless field.valid.
 struct Reference {
@@ -445,6 +448,11 @@ void read_telemetry(MapReader& top, TelemetryConfig& t) {
   if (m.choice("log_level", level, Need::optional, log_level_choices).valid) {
     t.log_level = std::string(level);
   }
+  // No "0 = unbounded": the point of rotating is that the telemetry cannot fill the disk.
+  m.number("rotate_size_mb", t.rotate_size_mb, Need::optional,
+           above_up_to(0.0, max_rotate_size_mb, "MB"));
+  m.integer("keep_files", t.keep_files, Need::optional, 0, max_keep_files);
+  m.flag("rotate_at_start", t.rotate_at_start, Need::optional);
   m.finish();
 }
 
@@ -557,6 +565,29 @@ void read_realtime(MapReader& top, RealtimeConfig& r) {
   m.finish();
 }
 
+void read_service(MapReader& top, ServiceConfig& s) {
+  MapReader m = top.child("service", Need::optional);
+  std::string lock_file = s.lock_file;
+  const Field field = m.text("lock_file", lock_file, Need::optional, /*allow_empty=*/true);
+  if (field.present && field.valid) {
+    const char* why = nullptr;
+    if (!lock_file.empty() && lock_file.front() != '/') {
+      why = "not an absolute path";
+    } else if (!lock_file.empty() && lock_file.back() == '/') {
+      why = "names a directory, not a file";
+    }
+    if (why != nullptr) {
+      m.diagnostics().add(field.mark, field.path,
+                          "'" + yaml::shorten(yaml::printable(lock_file)) + "': " + why +
+                              "; allowed: an absolute path, e.g. /run/contourd/contourd.lock, or "
+                              "\"\" (no single-instance lock: tests and development only)");
+    } else {
+      s.lock_file = std::move(lock_file);
+    }
+  }
+  m.finish();
+}
+
 /// The test signal's amplitude as a Reference, for the range check against the sensor range.
 Reference read_test_signal(MapReader& top, TestSignalConfig& t) {
   MapReader m = top.child("test_signal", Need::optional);
@@ -582,6 +613,7 @@ void read_config(MapReader& top, Config& out) {
   read_hmi(top, out.hmi);
   read_safety(top, out.safety);
   read_realtime(top, out.realtime);
+  read_service(top, out.service);
   const Reference amplitude = read_test_signal(top, out.test_signal);
   top.finish();
 

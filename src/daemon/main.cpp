@@ -19,7 +19,9 @@
 #include "contourd/runtime/telemetry_writer.hpp"
 #include "devices.hpp"
 #include "hmi_actions.hpp"
+#include "instance_lock.hpp"
 #include "options.hpp"
+#include "service_notifier.hpp"
 #include "signals.hpp"
 
 #ifndef CONTOURD_VERSION
@@ -45,6 +47,17 @@ int run(const daemon::Options& opt) {
   spdlog::set_level(spdlog::level::from_str(cfg.telemetry.log_level));
   spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
   for (const std::string& w : memory_warnings) spdlog::warn("{}", w);
+
+  // One daemon per cell: before any device is opened, so that the second one touches nothing.
+  std::optional<daemon::InstanceLock> instance_lock;
+  if (!cfg.service.lock_file.empty()) {
+    std::string error;
+    instance_lock = daemon::InstanceLock::acquire(cfg.service.lock_file, opt.config_path, error);
+    if (!instance_lock) {
+      spdlog::error("{}", error);
+      return daemon::exit_fatal;
+    }
+  }
 
   daemon::DeviceSet dev = daemon::open_devices(cfg);
   if (!dev.errors.empty()) {
@@ -72,7 +85,10 @@ int run(const daemon::Options& opt) {
     writer = std::make_unique<runtime::TelemetryWriter>(
         telemetry, cfg.telemetry.csv_path,
         runtime::TelemetryWriter::idle_sleep_for(cfg.telemetry.queue_capacity, cfg.cycle.period_s),
-        &hmi_feed);
+        &hmi_feed,
+        runtime::TelemetryRotation{.size_mb = cfg.telemetry.rotate_size_mb,
+                                   .keep_files = cfg.telemetry.keep_files,
+                                   .at_start = cfg.telemetry.rotate_at_start});
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return daemon::exit_fatal;
@@ -106,6 +122,29 @@ int run(const daemon::Options& opt) {
                                    : "actions need the token of " + cfg.hmi.token_file);
   }
 
+  // systemd (Type=notify): READY once the cycle has run on a sync, STATUS, the watchdog. Started
+  // before the cycle thread turns real-time, so that its thread keeps normal priority.
+  std::unique_ptr<daemon::ServiceNotifier> notifier;
+  {
+    std::string warning;
+    std::optional<daemon::NotifySocket> socket = daemon::NotifySocket::from_environment(warning);
+    if (!warning.empty()) spdlog::warn("{}", warning);
+    if (socket) {
+      daemon::NotifierOptions o;
+      o.period_s = cfg.cycle.period_s;
+      o.watchdog = daemon::watchdog_interval_from_environment(warning);
+      if (!warning.empty()) spdlog::warn("{}", warning);
+      o.waiting_for = dev.sync->name();
+      const std::string address = socket->address();
+      notifier = std::make_unique<daemon::ServiceNotifier>(std::move(*socket), cycle.progress(), o);
+      if (!notifier->warning().empty()) spdlog::warn("{}", notifier->warning());
+      spdlog::info("systemd: notifying {}; watchdog {}", address,
+                   o.watchdog ? fmt::format("petted every {:.3f} s while the cycle progresses",
+                                            static_cast<double>(notifier->tick().count()) * 1e-6)
+                              : std::string("off (no WatchdogSec)"));
+    }
+  }
+
   const runtime::RealtimeReport rt = runtime::apply_realtime(cfg.realtime);
   for (const std::string& w : rt.warnings) spdlog::warn("{}", w);
   spdlog::info("real time: SCHED_FIFO {}, memory locked {}, CPU pinned {}, PM QoS request {}",
@@ -117,6 +156,7 @@ int run(const daemon::Options& opt) {
 
   const runtime::CycleStats stats = cycle.run();
 
+  if (notifier) notifier->stop();  // STOPPING=1: the STOP frame is out
   writer->stop();
   spdlog::info(
       "stopped after {} cycles: {} commands sent, {} overruns, {} sync timeouts, "

@@ -24,8 +24,14 @@ const char* usage_text() {
          "the gains from the configuration file (an invalid file keeps the running gains);\n"
          "SIGUSR1 clears a latched fault (with the joystick in neutral).\n"
          "\n"
+         "Under systemd (Type=notify, $NOTIFY_SOCKET): READY=1 once the cycle ran on the first\n"
+         "sync, STATUS= with the state and any latched fault, WATCHDOG=1 only while the cycle\n"
+         "makes progress (WatchdogSec=), STOPPING=1 at the stop. One daemon per cell: a second\n"
+         "one with the same service.lock_file refuses to start and names the one running.\n"
+         "\n"
          "Exit status: 0 clean stop (or valid configuration), 2 invalid configuration,\n"
-         "1 any other fatal error (a device missing, bad command line).\n";
+         "1 any other fatal error (a device missing, another contourd running, bad command\n"
+         "line).\n";
 }
 
 std::optional<Options> parse_options(int argc, char** argv, std::string& error) {

@@ -88,6 +88,7 @@ std::string sections_needing_restart(const config::Config& running, const config
   note(next.hmi != running.hmi, "hmi");
   note(next.safety != running.safety, "safety");
   note(next.realtime != running.realtime, "realtime");
+  note(next.service != running.service, "service");
   note(next.test_signal != running.test_signal, "test_signal");
   return changed;
 }

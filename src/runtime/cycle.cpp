@@ -40,6 +40,8 @@ Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& 
 
 CycleStats Cycle::run() {
   start_ns_ = util::monotonic_now_ns();
+  // Started: from here on a heartbeat that stops is a hung cycle, even in the first one.
+  progress_.heartbeat.fetch_add(1, std::memory_order_relaxed);
   while (!inputs_.stop.load(std::memory_order_relaxed)) run_once();
   send_stop();
   return stats_;
@@ -68,6 +70,15 @@ void Cycle::run_once() {
   limit(t);
   send(t);
   record(t);
+  publish_progress(t);
+}
+
+void Cycle::publish_progress(const Trace& t) {
+  progress_.state.store(machine_.state(), std::memory_order_relaxed);
+  progress_.fault.store(machine_.latched(), std::memory_order_relaxed);
+  if (t.synced) progress_.synced_cycles.fetch_add(1, std::memory_order_relaxed);
+  progress_.cycles.fetch_add(1, std::memory_order_relaxed);
+  progress_.heartbeat.fetch_add(1, std::memory_order_relaxed);
 }
 
 bool Cycle::wait_for_sync(Trace& t) {
@@ -75,6 +86,7 @@ bool Cycle::wait_for_sync(Trace& t) {
   for (;;) {
     t.sync = dev_.sync.wait(std::min(deadline, util::monotonic_now_ns() + stop_check_ns));
     if (t.sync.status != io::SyncStatus::timeout || util::monotonic_now_ns() >= deadline) break;
+    progress_.heartbeat.fetch_add(1, std::memory_order_relaxed);  // alive, still waiting
     if (inputs_.stop.load(std::memory_order_relaxed)) return false;
   }
   t.cycle = stats_.cycles++;

@@ -120,11 +120,11 @@ TEST(ConfigLoaderErrors, UnknownKeyListsTheAllowedKeys) {
             "tracking_time_s");
   EXPECT_EQ(errors_of(minimal_plus("sensor: {}\n")),
             "t.yaml:19:1: sensor: unknown key; allowed keys: cycle, control, motion, joystick, "
-            "sensors, robot, sync, telemetry, hmi, safety, realtime, test_signal");
+            "sensors, robot, sync, telemetry, hmi, safety, realtime, service, test_signal");
 }
 
 TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
-  // One stray key `zz` in each of the 25 maps of a file that is otherwise complete and valid:
+  // One stray key `zz` in each of the 26 maps of a file that is otherwise complete and valid:
   // after every line that opens a map ("name:" alone), a `zz: 1` one level deeper.
   std::ifstream in(data_dir + "/all_keys.yaml");
   ASSERT_TRUE(in.good());
@@ -167,6 +167,7 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
       "hmi.zz",
       "safety.zz",
       "realtime.zz",
+      "service.zz",
       "test_signal.zz",
   };
   EXPECT_EQ(paths, expected);
@@ -494,6 +495,52 @@ TEST(ConfigLoaderErrors, HmiListen) {
       "t.yaml:20:11: hmi.listen: '[::g]:1': the host in brackets is not an IPv6 address" + allowed);
   EXPECT_EQ(errors_of(minimal_plus("hmi:\n  token: x\n")).rfind("t.yaml:20:3: hmi.token: ", 0), 0u)
       << errors_of(minimal_plus("hmi:\n  token: x\n"));
+}
+
+TEST(ConfigLoaderErrors, TelemetryRotation) {
+  const std::string size = "t.yaml:20:19: telemetry.rotate_size_mb: ";
+  const std::string size_range = " is out of range; allowed more than 0, up to 1e+06 MB";
+  // No "0 = unbounded": the telemetry must not be able to fill the disk.
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  rotate_size_mb: 0\n")), size + "0" + size_range);
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  rotate_size_mb: -5\n")),
+            size + "-5" + size_range);
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  rotate_size_mb: 1000001\n")),
+            size + "1000001" + size_range);
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  rotate_size_mb: .inf\n")),
+            size + ".inf is not a finite number");
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  rotate_size_mb: 100MB\n")),
+            size + "expected a number, got '100MB'");
+
+  const std::string keep = "t.yaml:20:15: telemetry.keep_files: ";
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  keep_files: -1\n")),
+            keep + "-1 is out of range; allowed 0 to 10000");
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  keep_files: 10001\n")),
+            keep + "10001 is out of range; allowed 0 to 10000");
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  keep_files: 2.5\n")),
+            keep + "expected an integer, got '2.5'");
+
+  EXPECT_EQ(errors_of(minimal_plus("telemetry:\n  rotate_at_start: 1\n")),
+            "t.yaml:20:20: telemetry.rotate_at_start: expected true or false, got '1'");
+}
+
+TEST(ConfigLoaderErrors, ServiceLockFile) {
+  const std::string allowed =
+      "; allowed: an absolute path, e.g. /run/contourd/contourd.lock, or \"\" (no "
+      "single-instance lock: tests and development only)";
+  EXPECT_EQ(errors_of(minimal_plus("service:\n  lock_file: contourd.lock\n")),
+            "t.yaml:20:14: service.lock_file: 'contourd.lock': not an absolute path" + allowed);
+  EXPECT_EQ(
+      errors_of(minimal_plus("service:\n  lock_file: ./run/contourd.lock\n")),
+      "t.yaml:20:14: service.lock_file: './run/contourd.lock': not an absolute path" + allowed);
+  EXPECT_EQ(
+      errors_of(minimal_plus("service:\n  lock_file: /run/contourd/\n")),
+      "t.yaml:20:14: service.lock_file: '/run/contourd/': names a directory, not a file" + allowed);
+  EXPECT_EQ(errors_of(minimal_plus("service:\n  lock_file: [/run/a.lock]\n")),
+            "t.yaml:20:14: service.lock_file: expected a string, got a list");
+  EXPECT_EQ(errors_of(minimal_plus("service: /run/a.lock\n")),
+            "t.yaml:19:10: service: expected a map, got '/run/a.lock'");
+  EXPECT_EQ(errors_of(minimal_plus("service:\n  lock: /run/a.lock\n")),
+            "t.yaml:20:3: service.lock: unknown key; allowed keys: lock_file");
 }
 
 }  // namespace

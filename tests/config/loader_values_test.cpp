@@ -91,8 +91,12 @@ TEST(ConfigLoaderValues, ShippedConfigLoadsWithItsValues) {
   EXPECT_DOUBLE_EQ(c.sync.timeout_s, 0.5);
   EXPECT_EQ(c.sync.gpio.chip, "gpiochip0");
   EXPECT_EQ(c.telemetry.log_level, "info");
+  EXPECT_DOUBLE_EQ(c.telemetry.rotate_size_mb, 100.0);
+  EXPECT_EQ(c.telemetry.keep_files, 10);
+  EXPECT_TRUE(c.telemetry.rotate_at_start);
   EXPECT_DOUBLE_EQ(c.safety.workspace_z_mm[0], -300.0);
   EXPECT_EQ(c.realtime.priority, 80);
+  EXPECT_EQ(c.service.lock_file, "/run/contourd/contourd.lock");
 }
 
 /// Every key path (maps only; lists are values) of a YAML file, e.g. "control.dz.P".
@@ -112,8 +116,8 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  // 12 sections, 2 subsections (control.prediction, robot.egm) and 127 keys
-  EXPECT_EQ(all.size(), 141u);
+  // 13 sections, 2 subsections (control.prediction, robot.egm) and 131 keys
+  EXPECT_EQ(all.size(), 146u);
 }
 
 TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
@@ -258,6 +262,9 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_EQ(c.telemetry.csv_path, "/tmp/run.csv");
   EXPECT_EQ(c.telemetry.queue_capacity, 1024u);
   EXPECT_EQ(c.telemetry.log_level, "debug");
+  EXPECT_DOUBLE_EQ(c.telemetry.rotate_size_mb, 0.5);
+  EXPECT_EQ(c.telemetry.keep_files, 3);
+  EXPECT_FALSE(c.telemetry.rotate_at_start);
   EXPECT_TRUE(c.hmi.enabled);
   EXPECT_EQ(c.hmi.address, "::1");
   EXPECT_EQ(c.hmi.port, 9090);
@@ -274,6 +281,8 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_FALSE(c.realtime.lock_memory);
   EXPECT_EQ(c.realtime.cpu, 1);
   EXPECT_EQ(c.realtime.cpu_dma_latency_us, 20);
+
+  EXPECT_EQ(c.service.lock_file, "/tmp/contourd-test.lock");
 
   EXPECT_EQ(c.test_signal.axis, TestAxis::theta_x);
   EXPECT_DOUBLE_EQ(c.test_signal.amplitude, 4.0);
@@ -348,6 +357,9 @@ TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   EXPECT_EQ(c.telemetry.csv_path, "contourd.csv");
   EXPECT_EQ(c.telemetry.queue_capacity, 4096u);
   EXPECT_EQ(c.telemetry.log_level, "info");
+  EXPECT_DOUBLE_EQ(c.telemetry.rotate_size_mb, 100.0);
+  EXPECT_EQ(c.telemetry.keep_files, 10);
+  EXPECT_TRUE(c.telemetry.rotate_at_start);
   EXPECT_EQ(c.hmi, HmiConfig{});  // on, 127.0.0.1:8080, read-only
   EXPECT_DOUBLE_EQ(c.safety.max_step_mm, 20.0);
   EXPECT_DOUBLE_EQ(c.safety.max_rotation_step_deg, 3.0);
@@ -358,6 +370,7 @@ TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   EXPECT_TRUE(c.realtime.lock_memory);
   EXPECT_EQ(c.realtime.cpu, -1);
   EXPECT_EQ(c.realtime.cpu_dma_latency_us, -1);
+  EXPECT_EQ(c.service.lock_file, "/run/contourd/contourd.lock");
   EXPECT_EQ(c.test_signal.axis, TestAxis::none);
   EXPECT_DOUBLE_EQ(c.test_signal.frequency_hz, 0.1);
 }
@@ -377,6 +390,25 @@ TEST(ConfigLoaderValues, ValueSpellings) {
   EXPECT_DOUBLE_EQ(r.config->safety.max_step_mm, 15.0);
   EXPECT_EQ(r.config->telemetry.csv_path, "");
   EXPECT_EQ(r.config->joystick.device, "Extreme 3D");
+}
+
+TEST(ConfigLoaderValues, TelemetryRotationAndLockFile) {
+  // Tiny limits (the rotation tests use them), no rotated files kept, and no lock.
+  const Config c = load_ok_text(
+      test::minimal_plus("telemetry: {rotate_size_mb: 0.01, keep_files: 0, rotate_at_start: "
+                         "false}\n"
+                         "service: {lock_file: \"\"}\n"));
+  EXPECT_DOUBLE_EQ(c.telemetry.rotate_size_mb, 0.01);
+  EXPECT_EQ(c.telemetry.keep_files, 0);
+  EXPECT_FALSE(c.telemetry.rotate_at_start);
+  EXPECT_EQ(c.service.lock_file, "");
+  // The bounds are allowed.
+  const Config most =
+      load_ok_text(test::minimal_plus("telemetry: {rotate_size_mb: 1000000, keep_files: 10000}\n"
+                                      "service: {lock_file: /var/lock/c.lock}\n"));
+  EXPECT_DOUBLE_EQ(most.telemetry.rotate_size_mb, 1e6);
+  EXPECT_EQ(most.telemetry.keep_files, 10000);
+  EXPECT_EQ(most.service.lock_file, "/var/lock/c.lock");
 }
 
 TEST(ConfigLoaderValues, HmiListen) {

@@ -98,6 +98,8 @@ inline std::string daemon_yaml(const std::string& sysfs_root, std::uint16_t port
     << "hmi:\n"
     << "  listen: " << v("hmi.listen", "\"\"") << "\n"
     << "  token_file: " << v("hmi.token_file", "\"\"") << "\n"
+    << "service:\n"
+    << "  lock_file: " << v("service.lock_file", "\"\"") << "\n"
     << "realtime:\n"
     << "  sched_fifo: " << v("realtime.sched_fifo", "false") << "\n"
     << "  lock_memory: false\n";

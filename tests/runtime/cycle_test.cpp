@@ -50,6 +50,27 @@ TEST_F(CycleRig, BurstOfEdgesLatchesAFaultAndSendsStop) {
   EXPECT_EQ(pulse_cycle().state, State::running);
 }
 
+TEST_F(CycleRig, ProgressTellsASupervisorEveryCycleItsStateAndItsLatchedFault) {
+  const CycleProgress& p = cycle_->progress();
+  EXPECT_EQ(p.heartbeat.load(), 0u) << "not started";
+  reach_running();
+  const std::uint64_t cycles = p.cycles.load();
+  const std::uint64_t synced = p.synced_cycles.load();
+  const std::uint64_t beats = p.heartbeat.load();
+  EXPECT_GT(cycles, 0u);
+  EXPECT_EQ(p.state.load(), State::running);
+  EXPECT_EQ(p.fault.load(), Fault::none);
+  for (int i = 0; i < 5; ++i) pulse_cycle();
+  EXPECT_EQ(p.cycles.load(), cycles + 5);
+  EXPECT_EQ(p.synced_cycles.load(), synced + 5);
+  EXPECT_GE(p.heartbeat.load(), beats + 5);
+  sync_.burst(3, util::seconds_to_ns(0.0001));
+  cycle_->run_once();
+  EXPECT_EQ(p.state.load(), State::fault);
+  EXPECT_EQ(p.fault.load(), Fault::sync_burst);
+  EXPECT_EQ(p.cycles.load(), cycles + 6);
+}
+
 TEST_F(CycleRig, DeflectedStickAtStartDoesNotJumpStart) {
   io::JoystickState s;
   s.connected = true;

@@ -87,6 +87,8 @@ telemetry:
 hmi:
   listen: {hmi_listen}
   token_file: ""
+service:
+  lock_file: {os.path.join(os.path.dirname(os.path.abspath(csv_path)), "contourd.lock")}
 realtime:
   sched_fifo: {rt}
   priority: {priority}

@@ -86,6 +86,9 @@ def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None, e
     if egm_port is not None and yaml_text.get_value(lines, "robot.egm.port") is not None:
         put("robot.egm.port", str(egm_port))
     put("telemetry.csv_path", csv_path)
+    # One daemon per cell, and each run is a cell of its own: its lock next to its telemetry.
+    put("service.lock_file", os.path.join(os.path.dirname(os.path.abspath(csv_path)),
+                                          "contourd.lock"))
     put("motion.mode", scenario["mode"])
     if speed > 0:
         # Programmed: the speed itself; joystick modes: the speed at full deflection.

@@ -60,6 +60,11 @@ struct TelemetryConfig {
   std::string csv_path = "contourd.csv";  ///< empty: no CSV
   std::size_t queue_capacity = 4096;      ///< records; full queue drops and counts
   std::string log_level = "info";         ///< trace|debug|info|warn|error
+  /// The CSV is rotated (X -> X.1 -> ... -> X.keep_files) once it holds this many MB
+  /// (1 MB = 1000000 bytes); more than 0, so the telemetry cannot fill the disk.
+  double rotate_size_mb = 100.0;
+  int keep_files = 10;          ///< rotated files kept besides the current one; 0: none
+  bool rotate_at_start = true;  ///< a non-empty CSV of the previous run becomes X.1
   bool operator==(const TelemetryConfig&) const = default;
 };
 
@@ -82,6 +87,13 @@ struct RealtimeConfig {
   /// us (0: they poll instead of sleeping deeply). -1 = leave the system's setting alone.
   int cpu_dma_latency_us = -1;
   bool operator==(const RealtimeConfig&) const = default;
+};
+
+/// The daemon as a service. lock_file: the single-instance lock (an absolute path) that stops a
+/// second daemon on the same cell; "" = no lock (tests and development only).
+struct ServiceConfig {
+  std::string lock_file = "/run/contourd/contourd.lock";
+  bool operator==(const ServiceConfig&) const = default;
 };
 
 /// Commissioning (paper 5.1, static test): a square-wave set point on one axis, alternating
@@ -109,6 +121,7 @@ struct Config {
   HmiConfig hmi;
   safety::CommandLimits safety;
   RealtimeConfig realtime;
+  ServiceConfig service;
   TestSignalConfig test_signal;
   bool operator==(const Config&) const = default;
 };

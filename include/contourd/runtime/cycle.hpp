@@ -13,6 +13,7 @@
 #include "contourd/io/robot_link.hpp"
 #include "contourd/io/sync_source.hpp"
 #include "contourd/io/tool_sensors.hpp"
+#include "contourd/runtime/cycle_progress.hpp"
 #include "contourd/runtime/fault_monitor.hpp"
 #include "contourd/runtime/run_clock.hpp"
 #include "contourd/runtime/state_machine.hpp"
@@ -66,6 +67,8 @@ class Cycle {
   void send_stop();
 
   const CycleStats& stats() const { return stats_; }
+  /// Read by other threads (the systemd watchdog) while run() goes on.
+  const CycleProgress& progress() const { return progress_; }
   State state() const { return machine_.state(); }
   Fault latched_fault() const { return machine_.latched(); }
   control::Mode mode() const { return control_law_.motion().mode; }
@@ -111,6 +114,7 @@ class Cycle {
   void send(Trace& t);
   void record(const Trace& t);
   void observe_status(const Trace& t);
+  void publish_progress(const Trace& t);
   /// An instant of this cycle on the run clock, seconds: the predictor's time base. On the
   /// robot's clock (sync.source: robot) only the robot's time and the configured delay count:
   /// the status is the sync, the reading and the command follow it by sync_delay_s, so that a
@@ -136,6 +140,7 @@ class Cycle {
   RunClock run_clock_;
   TestSignal test_signal_;
   CycleStats stats_;
+  CycleProgress progress_;
 
   util::Nanos period_ns_;
   util::Nanos delay_ns_;

@@ -122,6 +122,9 @@ telemetry:
   csv_path: /tmp/run.csv
   queue_capacity: 1024
   log_level: debug
+  rotate_size_mb: 0.5
+  keep_files: 3
+  rotate_at_start: false
 hmi:
   listen: "[::1]:9090"
   token_file: /etc/contourd/hmi.token
@@ -137,6 +140,8 @@ realtime:
   lock_memory: false
   cpu: 1
   cpu_dma_latency_us: 20
+service:
+  lock_file: /tmp/contourd-test.lock
 test_signal:
   axis: theta_x
   amplitude: 4.0

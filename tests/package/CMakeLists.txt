@@ -1,0 +1,20 @@
+# Installing and packaging (issue 16): `cmake --install` into staging roots, the systemd unit
+# (systemd-analyze verify / security), and the .deb (cpack + dpkg-deb). Label `package`:
+#   ctest -L package
+# Each works in temp dirs of its own; a missing tool skips the test (exit 77).
+set(package_tests ${CMAKE_CURRENT_SOURCE_DIR})
+if(CONTOURD_BUILD_CELL)
+  set(cell_on 1)
+else()
+  set(cell_on 0)
+endif()
+add_test(NAME package.install
+  COMMAND /usr/bin/python3 ${package_tests}/install_test.py ${CMAKE_COMMAND} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR} ${cell_on})
+add_test(NAME package.unit
+  COMMAND /usr/bin/python3 ${package_tests}/unit_test.py ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+add_test(NAME package.deb
+  COMMAND /usr/bin/python3 ${package_tests}/deb_test.py ${CMAKE_CPACK_COMMAND} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR})
+set_tests_properties(package.install package.unit package.deb PROPERTIES
+  LABELS package SKIP_RETURN_CODE 77 TIMEOUT 120 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
