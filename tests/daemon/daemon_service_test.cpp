@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -74,6 +75,7 @@ TEST_F(DaemonServiceTest, ReadyAfterTheFirstSyncAndNoWatchdogWhileTheCycleHangs)
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
   ASSERT_EQ(::link(fifo.c_str(), (raw + ".fifo").c_str()), 0);
   ASSERT_EQ(::rename((raw + ".fifo").c_str(), raw.c_str()), 0);
+  const auto hung_at = FakeNotifySocket::Clock::now();
 
   ASSERT_TRUE(systemd.wait_for("STATUS=cycle hung: no progress for", 20s)) << daemon->stderr_text();
   const auto hung = [&] { return systemd.with("STATUS=cycle hung: no progress for"); };
@@ -93,6 +95,21 @@ TEST_F(DaemonServiceTest, ReadyAfterTheFirstSyncAndNoWatchdogWhileTheCycleHangs)
     ::close(w);
   }
   ASSERT_TRUE(systemd.wait_for("WATCHDOG=1", 10s, released)) << daemon->stderr_text();
+  // Measured, for the record (not asserted: wake-up times on this kernel are not bounded).
+  const auto ms = [](auto d) {
+    return static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(d).count());
+  };
+  auto last_fed = ready_at;
+  for (const auto& m : systemd.with("WATCHDOG=1", ready_at)) {
+    if (m.at < released) last_fed = m.at;
+  }
+  const auto fed_again = systemd.with("WATCHDOG=1", released).front().at;
+  std::printf(
+      "hang to the first 'cycle hung' status: %lld ms; the cycle held for %lld ms; the watchdog "
+      "went unfed for %lld ms (last WATCHDOG %lld ms after the hang began, next %lld ms after "
+      "the release)\n",
+      ms(hung().front().at - hung_at), ms(released - hung_at), ms(fed_again - last_fed),
+      ms(last_fed - hung_at), ms(fed_again - released));
 
   daemon->signal(SIGTERM);
   ASSERT_EQ(daemon->wait(10s), 0) << daemon->stderr_text();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include <netinet/in.h>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include "contourd/control/control_law.hpp"
+#include "contourd/runtime/telemetry_writer.hpp"
 #include "daemon_env.hpp"
 #include "fake_egm_robot.hpp"
 
@@ -261,6 +263,51 @@ TEST_F(DaemonTest, AFullDiskIsReportedAndItsRowsCountAsLostWhileControlGoesOn) {
   EXPECT_EQ(lost, n);
 }
 
+TEST_F(DaemonTest, TelemetryRotatesBySizeKeepsTheConfiguredFilesAndThePreviousRun) {
+  fakes::write_file(csv_path_, "the previous run\n");
+  // About 15 rows a file: 100 cycles make six rotations or so, more than are kept.
+  write_config({{"telemetry.rotate_size_mb", "0.004"}, {"telemetry.keep_files", "3"}});
+  auto daemon = start();
+  constexpr int cycles = 100;
+  for (int k = 0; k < cycles; ++k) cycle(0.5, 1.0, -1.0);
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(10s), 0) << daemon->stderr_text();
+
+  namespace fs = std::filesystem;
+  EXPECT_FALSE(fs::exists(csv_path_ + ".4")) << "only keep_files rotated files are kept";
+  // Oldest to newest: X.3, X.2, X.1, X; every one starts with the header and stays within the
+  // limit (plus the row that reached it), and the cycles run on without a gap across them.
+  const std::string header = runtime::TelemetryWriter::csv_header();
+  std::vector<long> cycle_numbers;
+  for (int k = 3; k >= 0; --k) {
+    const std::string path = k == 0 ? csv_path_ : csv_path_ + "." + std::to_string(k);
+    ASSERT_TRUE(fs::exists(path)) << path;
+    const std::string text = fakes::read_file(path);
+    ASSERT_EQ(text.rfind(header + "\n", 0), 0u) << path << " starts with the header";
+    EXPECT_LE(text.size(), 4000u + 400u) << path;
+    for (const auto& row : read_csv(path)) cycle_numbers.push_back(std::stol(row.at("cycle")));
+  }
+  ASSERT_GT(cycle_numbers.size(), 20u);
+  for (std::size_t i = 1; i < cycle_numbers.size(); ++i) {
+    EXPECT_EQ(cycle_numbers[i], cycle_numbers[i - 1] + 1) << "row " << i;
+  }
+  EXPECT_GE(cycle_numbers.back(), cycles - 1) << "the newest rows are in X";
+  EXPECT_NE(daemon->stderr_text().find("rotated to " + csv_path_ + ".1"), std::string::npos);
+
+  // The previous run's file became X.1 at the start, then moved on; with the default size, a
+  // short run leaves it as X.1 next to the new X.
+  write_config();
+  const std::string last_run = fakes::read_file(csv_path_);
+  daemon = start({}, /*wait_for_robot=*/false);
+  ASSERT_TRUE(robot_.wait_for_connections(2, 5s)) << daemon->stderr_text();
+  last_seq_ = 0;  // a new connection's commands start at seq 1 again
+  for (int k = 0; k < 3; ++k) cycle(0.5, 1.0, -1.0);
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(10s), 0) << daemon->stderr_text();
+  EXPECT_EQ(fakes::read_file(csv_path_ + ".1"), last_run);
+  EXPECT_EQ(read_csv(csv_path_).size(), 3u);
+}
+
 TEST_F(DaemonTest, SighupReloadsGoodGainsAndKeepsThemOnABadFile) {
   write_config({{"control.dz.P", "0.3"}, {"control.dz.I", "0"}, {"control.dz.D", "0"}});
   auto daemon = start();
@@ -481,10 +528,14 @@ TEST(DaemonCommandLine, CheckConfigExitStatuses) {
 
 TEST(DaemonCommandLine, DryRunWithoutDevicesFailsFastWithOneMessagePerDevice) {
   const std::string dir = fakes::make_temp_dir("contourd-nodev");
-  // The shipped configuration for a real cell, on a machine without any of its devices.
-  DaemonProcess p(
-      fakes::contourd_binary(),
-      {"--config", std::string(CONTOURD_SOURCE_DIR) + "/config/contourd.yaml", "--dry-run"}, dir);
+  // The shipped configuration for a real cell, on a machine without any of its devices; its
+  // single-instance lock in the test's directory, not the machine's /run/contourd.
+  std::string yaml = fakes::read_file(std::string(CONTOURD_SOURCE_DIR) + "/config/contourd.yaml");
+  const std::string lock_line = "lock_file: /run/contourd/contourd.lock";
+  ASSERT_NE(yaml.find(lock_line), std::string::npos);
+  yaml.replace(yaml.find(lock_line), lock_line.size(), "lock_file: " + dir + "/contourd.lock");
+  fakes::write_file(dir + "/contourd.yaml", yaml);
+  DaemonProcess p(fakes::contourd_binary(), {"--config", dir + "/contourd.yaml", "--dry-run"}, dir);
   const auto status = p.wait(10s);
   ASSERT_TRUE(status.has_value()) << "fails fast";
   EXPECT_EQ(*status, 1);
