@@ -33,10 +33,10 @@ ServiceNotifier::ServiceNotifier(NotifySocket socket, const runtime::CycleProgre
       // Petting at half the interval still keeps systemd content; a late cycle may then be
       // taken for a stall, and the warning says what to set instead.
       tick_ = w / 2;
-      warning_ = "WatchdogSec=" + std::to_string(us_to_seconds(w)) + " s is short for a " +
-                 std::to_string(options_.period_s * 1e3) + " ms cycle: a late cycle may be " +
-                 "taken for a hung one; set it to at least " +
-                 std::to_string(us_to_seconds(slowest * 2)) + " s";
+      warning_ = fmt::format(
+          "WatchdogSec={:g} s is short for a {:g} ms cycle: a late cycle may be taken for a hung "
+          "one; set it to at least {:g} s",
+          us_to_seconds(w), options_.period_s * 1e3, us_to_seconds(slowest * 2));
     }
   } else {
     tick_ = std::max(microseconds(250'000), slowest);  // STATUS only

@@ -159,7 +159,9 @@ TEST(ServiceNotifierTick, AQuarterOfTheWatchdogUnlessTheCycleIsSlower) {
   o.watchdog = 600ms;
   ServiceNotifier n(socket_to(systemd), progress, o);
   EXPECT_EQ(n.tick(), 300ms);
-  EXPECT_NE(n.warning().find("set it to at least 0.9"), std::string::npos) << n.warning();
+  EXPECT_EQ(n.warning(),
+            "WatchdogSec=0.6 s is short for a 150 ms cycle: a late cycle may be taken for a hung "
+            "one; set it to at least 0.9 s");
 }
 
 TEST(SystemdEnvironment, NotifySocketAndWatchdogAreParsedOrRefusedWithAReason) {

@@ -110,6 +110,18 @@ class TelemetryWriterFiles : public ::testing::Test {
     return out;
   }
   std::string rotated(int k) const { return TelemetryWriter::rotated_path(csv_, k); }
+  /// X starts with the header, holds at most `limit` bytes plus a row, and its rows are
+  /// consecutive cycles ending with the last of the n written.
+  void expect_newest_rows_within(std::uint64_t limit, std::uint64_t n) const {
+    const std::string text = read(csv_);
+    const std::vector<std::string> all = lines(text);
+    ASSERT_GE(all.size(), 2u);
+    EXPECT_EQ(all[0], TelemetryWriter::csv_header());
+    EXPECT_LE(text.size(), limit + all[1].size() + 2);
+    const std::vector<std::uint64_t> c = cycles(text);
+    for (std::size_t i = 1; i < c.size(); ++i) ASSERT_EQ(c[i], c[i - 1] + 1) << i;
+    EXPECT_EQ(c.back(), n - 1);
+  }
 
   std::string dir_;
   std::string csv_;
@@ -196,14 +208,7 @@ TEST_F(TelemetryWriterFiles, KeepFilesZeroKeepsOnlyTheCurrentFile) {
   EXPECT_EQ(run.rotation_errors, 0u);
   EXPECT_GT(run.rotations, 5u);
   EXPECT_EQ(names(), std::set<std::string>{"run.csv"});
-  const std::string text = read(csv_);
-  const std::vector<std::string> all = lines(text);
-  ASSERT_GE(all.size(), 2u);
-  EXPECT_EQ(all[0], TelemetryWriter::csv_header());
-  EXPECT_LE(text.size(), limit + all[1].size() + 2);
-  const std::vector<std::uint64_t> c = cycles(text);
-  for (std::size_t i = 1; i < c.size(); ++i) ASSERT_EQ(c[i], c[i - 1] + 1) << i;
-  EXPECT_EQ(c.back(), n - 1);
+  expect_newest_rows_within(limit, n);
 }
 
 TEST_F(TelemetryWriterFiles, ARotationThatFailsKeepsWritingWithinTheLimit) {
@@ -221,14 +226,7 @@ TEST_F(TelemetryWriterFiles, ARotationThatFailsKeepsWritingWithinTheLimit) {
   EXPECT_EQ(run.rotations, 0u);
   EXPECT_TRUE(fs::is_directory(rotated(1)));
   EXPECT_EQ(names(), (std::set<std::string>{"run.csv", "run.csv.1"}));
-  const std::string text = read(csv_);
-  const std::vector<std::string> all = lines(text);
-  ASSERT_GE(all.size(), 2u);
-  EXPECT_EQ(all[0], TelemetryWriter::csv_header());
-  EXPECT_LE(text.size(), limit + all[1].size() + 2);
-  const std::vector<std::uint64_t> c = cycles(text);
-  for (std::size_t i = 1; i < c.size(); ++i) ASSERT_EQ(c[i], c[i - 1] + 1) << i;
-  EXPECT_EQ(c.back(), n - 1);
+  expect_newest_rows_within(limit, n);
 }
 
 TEST_F(TelemetryWriterFiles, ADeviceIsNeverRotated) {
