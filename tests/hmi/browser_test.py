@@ -4,7 +4,7 @@ the DevTools protocol, against contourd running with the virtual cell in real ti
 
 - the page shows `running`, and its plots move (the canvas changes, samples keep coming);
 - a fault injected between the daemon and the cell (the robot's status frames held back for
-  longer than sync.timeout_s: a real link stall) appears on the page with the reason the daemon
+  twice sync.timeout_s, 1.5 s here: a real link stall) appears on the page with the reason the daemon
   logged, and when it latched;
 - reset is refused without the token (401, shown on the page; the fault stays) and works with
   it (the page shows `running` again); Stop with the token latches `operator_stop`;
@@ -35,10 +35,11 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import websocket  # noqa: E402  (python3-websocket)
 
-from harness import processes, results, scenario as scenarios  # noqa: E402
+from harness import processes, results, scenario as scenarios, yaml_text  # noqa: E402
 
 HMI_AT = re.compile(r"HMI at (http://\S+)")
 LATCHED = re.compile(r"fault latched at cycle \d+: (\w+)")
+SYNC_TIMEOUT_S = 1.5
 
 
 class LinkStaller(threading.Thread):
@@ -194,21 +195,28 @@ def main():
         clock="realtime", options=["--quiet"]), cell_log)
     daemon = browser = None
     try:
+        # The browser before the daemon: its start-up takes both cores for a moment, which must
+        # not fall into the run (it once starved the link past sync.timeout_s, and the daemon
+        # latched sync_timeout at 1.7 s).
+        browser, page = start_browser(work)
         port = processes.cell_port(cell_log, cell, 60)
         assert port is not None, "contour-cell did not start:\n" + processes.tail(cell_log)
         staller = LinkStaller(port)
         staller.start()
         config_path = os.path.join(work, "contourd.yaml")
         with open(config_path, "w") as f:
-            f.write(scenarios.daemon_config(scenario, scenario["config"], staller.port, sysfs,
-                                            os.path.join(work, results.RUN_CSV), "realtime",
-                                            hmi=("127.0.0.1:0", token_file)))
+            # A sync timeout that a busy machine (ctest -j2 runs the cell's experiments beside
+            # this test) does not reach; the injected stall below is twice as long.
+            text = scenarios.daemon_config(scenario, scenario["config"], staller.port, sysfs,
+                                           os.path.join(work, results.RUN_CSV), "realtime",
+                                           hmi=("127.0.0.1:0", token_file))
+            f.write(yaml_text.override(text, {"sync.timeout_s": f"{SYNC_TIMEOUT_S:g}"},
+                                       scenario["config"]))
         daemon = processes.start([daemon_bin, "--config", config_path], daemon_log)
         m = processes.wait_for_line(daemon_log, HMI_AT, daemon, 30)
         assert m, "contourd did not serve its page:\n" + processes.tail(daemon_log)
         url = m.group(1)
 
-        browser, page = start_browser(work)
         page.call("Runtime.enable")
         page.call("Log.enable")
         page.call("Page.enable")
@@ -228,8 +236,8 @@ def main():
         after = page.eval("[window.hmi.received, document.getElementById('plot-dz').toDataURL()]")
         assert after[1] != before[1], "the dz plot did not change over 8 samples"
 
-        # A real fault: the robot's frames held back for 1.5 s (sync.timeout_s is 0.5 s).
-        staller.stall(1.5)
+        # A real fault: the robot's frames held back for twice sync.timeout_s.
+        staller.stall(2 * SYNC_TIMEOUT_S)
         page.wait("document.getElementById('fault').textContent.trim() !== 'none'",
                   "fault on the page", 10)
         assert page.text("state") == "fault", page.text("state")
