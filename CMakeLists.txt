@@ -18,6 +18,19 @@ set(CONTOURD_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 't
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Compiling through ccache when it is installed: the stages of tools/test and every checkout of
+# this machine share one cache (paths are made relative to the source tree, so another checkout's
+# objects are hits too).
+option(CONTOURD_CCACHE "Compile through ccache when it is installed" ON)
+if(CONTOURD_CCACHE)
+  find_program(CONTOURD_CCACHE_PROGRAM ccache)
+  if(CONTOURD_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+        ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+        ${CONTOURD_CCACHE_PROGRAM})
+  endif()
+endif()
+
 # Installation (config/CMakeLists.txt): install() rules without a component of their own belong to
 # `contourd`, the package's; the virtual cell is the optional component `cell`.
 include(GNUInstallDirs)
