@@ -70,9 +70,11 @@ pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod libgpiodcxx)
 # through include/ as a whole. A library sees another room's headers only by linking that room's
 # library, so an include against the graph fails to build; tools/check-layers (in ctest) checks
 # the same graph on the sources and the link lines.
+# A room may sit inside another's folder (cell/rapid: include/contourd/cell/rapid).
 function(contourd_room_headers target room)
   set(root ${CMAKE_BINARY_DIR}/rooms/${room})
-  file(MAKE_DIRECTORY ${root}/contourd)
+  get_filename_component(parent ${root}/contourd/${room} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
   file(CREATE_LINK ${CMAKE_SOURCE_DIR}/include/contourd/${room} ${root}/contourd/${room} SYMBOLIC)
   get_target_property(type ${target} TYPE)
   if(type STREQUAL "INTERFACE_LIBRARY")

@@ -25,17 +25,17 @@
 #include <variant>
 #include <vector>
 
-#include "adc.hpp"
-#include "cell_params.hpp"
+#include "contourd/cell/sim/adc.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
+#include "contourd/cell/sim/motion_model.hpp"
+#include "contourd/cell/sim/run_end.hpp"
+#include "contourd/cell/sim/step_truth.hpp"
+#include "contourd/cell/sim/surface.hpp"
+#include "contourd/cell/sim/sysfs_writer.hpp"
+#include "contourd/cell/sim/tool_physics.hpp"
+#include "contourd/cell/sim/truth_log.hpp"
 #include "contourd/protocol/frames.hpp"
-#include "motion_model.hpp"
 #include "rapid_controller.hpp"
-#include "run_end.hpp"
-#include "step_truth.hpp"
-#include "surface.hpp"
-#include "sysfs_writer.hpp"
-#include "tool_physics.hpp"
-#include "truth_log.hpp"
 
 namespace contourd::cell {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "egm_controller.hpp"
-#include "pose.hpp"
+#include "contourd/cell/geometry/pose.hpp"
+#include "contourd/cell/sim/egm_controller.hpp"
 
 namespace contourd::cell {
 

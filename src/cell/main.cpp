@@ -6,10 +6,10 @@
 #include <memory>
 #include <string>
 
-#include "adc.hpp"
 #include "cell.hpp"
-#include "cell_params.hpp"
 #include "clocks.hpp"
+#include "contourd/cell/sim/adc.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
 #include "egm_endpoint.hpp"
 #include "options.hpp"
 #include "robot_server.hpp"
@@ -17,8 +17,8 @@
 #include "scenario.hpp"
 #include "scenario_json.hpp"
 
-#ifndef CONTOURD_CELL_CONFIG_DIR
-#define CONTOURD_CELL_CONFIG_DIR "config"
+#ifndef CONTOURD_CELL_PRESET_DIR
+#define CONTOURD_CELL_PRESET_DIR "src/cell/presets"
 #endif
 #ifndef CONTOURD_CELL_RAPID_MODULE
 #define CONTOURD_CELL_RAPID_MODULE "rapid/ContourServer.mod"
@@ -50,7 +50,7 @@ void print_calibration(const ToolModel& model) {
 }
 
 int run(int argc, char** argv) {
-  const auto parsed = parse_options(argc, argv, CONTOURD_CELL_CONFIG_DIR);
+  const auto parsed = parse_options(argc, argv, CONTOURD_CELL_PRESET_DIR);
   if (const auto* e = std::get_if<std::string>(&parsed)) {
     std::fprintf(stderr, "contour-cell: %s\n", e->c_str());
     return exit_bad_input;
@@ -60,7 +60,7 @@ int run(int argc, char** argv) {
     std::fputs(usage().c_str(), stdout);
     return exit_ok;
   }
-  const std::string tool_path = o.config_dir + "/cell-tool.yaml";
+  const std::string tool_path = o.preset_dir + "/tool.yaml";
   const auto tool = load_tool_model(tool_path);
   if (!tool.params) {
     std::fprintf(stderr, "%s\n", tool.errors.c_str());
@@ -81,7 +81,7 @@ int run(int argc, char** argv) {
     return exit_ok;
   }
   const PresetName preset_name = o.preset.value_or(sc.preset);
-  const std::string preset_path = o.config_dir + "/cell-" + to_string(preset_name) + ".yaml";
+  const std::string preset_path = o.preset_dir + "/" + to_string(preset_name) + ".yaml";
   const auto preset = load_preset(preset_path);
   if (!preset.params) {
     std::fprintf(stderr, "%s\n", preset.errors.c_str());

@@ -9,9 +9,9 @@ std::string usage() {
   return "usage: contour-cell --scenario FILE --sysfs-dir DIR --port N --truth FILE [--result "
          "FILE]\n"
          "                    [--clock lockstep|realtime] [--preset paper|fast|egm]\n"
-         "                    [--config-dir DIR] [--accept-timeout-s S] [--quiet]\n"
+         "                    [--preset-dir DIR] [--accept-timeout-s S] [--quiet]\n"
          "                    [--robot-program FILE.mod] [--pc-address ADDR] [--egm-port N]\n"
-         "       contour-cell --print-calibration [--config-dir DIR]\n"
+         "       contour-cell --print-calibration [--preset-dir DIR]\n"
          "       contour-cell --describe-scenario --scenario FILE\n"
          "\n"
          "The virtual cell: a robot controller speaking protocol v1 on 127.0.0.1:N (the RAPID\n"
@@ -28,7 +28,7 @@ std::string usage() {
          "  --clock lockstep      as fast as possible, identical results for one seed (default)\n"
          "  --clock realtime      physics paced to the wall clock\n"
          "  --preset NAME         robot timing preset, overrides the scenario's\n"
-         "  --config-dir DIR      holds cell-<preset>.yaml and cell-tool.yaml\n"
+         "  --preset-dir DIR      holds <preset>.yaml and tool.yaml\n"
          "  --accept-timeout-s S  give up when no client connects within S seconds (default 30)\n"
          "  --robot-program FILE  the RAPID module the robot runs (default: the scenario's\n"
          "                        robot_program, else rapid/ContourServer.mod, or\n"
@@ -46,9 +46,9 @@ std::string usage() {
 }
 
 std::variant<Options, std::string> parse_options(int argc, const char* const* argv,
-                                                 const std::string& default_config_dir) {
+                                                 const std::string& default_preset_dir) {
   Options o;
-  o.config_dir = default_config_dir;
+  o.preset_dir = default_preset_dir;
   bool have_port = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
@@ -67,7 +67,7 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
     } else if (arg == "--describe-scenario") {
       o.describe_scenario = true;
     } else if (arg == "--scenario" || arg == "--sysfs-dir" || arg == "--truth" ||
-               arg == "--result" || arg == "--config-dir" || arg == "--port" || arg == "--clock" ||
+               arg == "--result" || arg == "--preset-dir" || arg == "--port" || arg == "--clock" ||
                arg == "--preset" || arg == "--accept-timeout-s" || arg == "--robot-program" ||
                arg == "--egm-port" || arg == "--pc-address") {
       if (!value(v) || v.empty()) return std::string(arg) + " needs a value";
@@ -79,8 +79,8 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
         o.truth = v;
       } else if (arg == "--result") {
         o.result = v;
-      } else if (arg == "--config-dir") {
-        o.config_dir = v;
+      } else if (arg == "--preset-dir") {
+        o.preset_dir = v;
       } else if (arg == "--robot-program") {
         o.robot_program = v;
       } else if (arg == "--pc-address") {

@@ -19,7 +19,7 @@ struct Options {
   std::string result;  ///< --result: the run's end and dense truth as JSON ("" = not written)
   ClockKind clock = ClockKind::lockstep;
   std::optional<PresetName> preset;  ///< overrides the scenario's
-  std::string config_dir;            ///< where cell-<preset>.yaml and cell-tool.yaml live
+  std::string preset_dir;            ///< where <preset>.yaml and tool.yaml live
   std::string robot_program;         ///< the RAPID module; "" = the scenario's, else the shipped
   std::string pc_address = "192.168.125.2";  ///< how a client on 127.0.0.1 looks to the program
   double accept_timeout_s = 30.0;
@@ -31,7 +31,7 @@ struct Options {
 
 /// The options, or one message saying what is wrong.
 std::variant<Options, std::string> parse_options(int argc, const char* const* argv,
-                                                 const std::string& default_config_dir);
+                                                 const std::string& default_preset_dir);
 
 /// The --help text.
 std::string usage();

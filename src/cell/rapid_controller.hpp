@@ -1,10 +1,10 @@
 #pragma once
 // The virtual cell's robot controller: it executes a RAPID module (rapid/ContourServer.mod unless
-// told otherwise) in the RAPID engine (rapid/engine.hpp), as an IRC5 runs it in its motion task,
-// and is the program's world: the robot socket (rapid_sockets.cpp), the motion (rapid_motion.cpp),
-// the digital outputs (rapid_io.cpp), the event log and the controller clock (the cell's time).
-// The cell calls step() once per simulation step; the program runs whenever what it waits for
-// has happened.
+// told otherwise) in the RAPID engine (include/contourd/cell/rapid/engine.hpp), as an IRC5 runs it
+// in its motion task, and is the program's world: the robot socket (rapid_sockets.cpp), the motion
+// (rapid_motion.cpp), the digital outputs (rapid_io.cpp), the event log and the controller clock
+// (the cell's time). The cell calls step() once per simulation step; the program runs whenever what
+// it waits for has happened.
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -12,7 +12,7 @@
 #include <variant>
 #include <vector>
 
-#include "rapid/engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 #include "rapid_world.hpp"
 
 namespace contourd::cell {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "egm_controller.hpp"
-#include "motion_model.hpp"
-#include "rapid/engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
+#include "contourd/cell/sim/egm_controller.hpp"
+#include "contourd/cell/sim/motion_model.hpp"
 #include "robot_server.hpp"
 
 namespace contourd::cell {

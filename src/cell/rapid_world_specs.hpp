@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "rapid/engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 
 namespace contourd::cell {
 

@@ -5,8 +5,8 @@
 // "Result".
 #include <string>
 
-#include "run_end.hpp"
-#include "step_truth.hpp"
+#include "contourd/cell/sim/run_end.hpp"
+#include "contourd/cell/sim/step_truth.hpp"
 
 namespace contourd::cell {
 

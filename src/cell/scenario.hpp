@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "contourd/cell/sim/run_end.hpp"
+#include "contourd/cell/sim/surface.hpp"
 #include "contourd/vocabulary/control_mode.hpp"
 #include "contourd/vocabulary/joystick_script_point.hpp"
-#include "run_end.hpp"
-#include "surface.hpp"
 
 namespace contourd::cell {
 

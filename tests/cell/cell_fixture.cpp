@@ -23,13 +23,13 @@ std::string source_path(const std::string& relative) {
 }
 
 ToolModel shipped_tool() {
-  const auto t = load_tool_model(source_path("config/cell-tool.yaml"));
+  const auto t = load_tool_model(source_path("src/cell/presets/tool.yaml"));
   if (!t.params) throw std::runtime_error(t.errors);
   return *t.params;
 }
 
 CellPreset shipped_preset(const std::string& name) {
-  const auto p = load_preset(source_path("config/cell-" + name + ".yaml"));
+  const auto p = load_preset(source_path("src/cell/presets/" + name + ".yaml"));
   if (!p.params) throw std::runtime_error(p.errors);
   return *p.params;
 }

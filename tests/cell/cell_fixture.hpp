@@ -9,18 +9,18 @@
 #include <thread>
 
 #include "cell.hpp"
-#include "cell_params.hpp"
 #include "clocks.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
+#include "contourd/cell/sim/surface.hpp"
 #include "contourd/protocol/frames.hpp"
 #include "robot_server.hpp"
-#include "surface.hpp"
 
 namespace contourd::cell::test {
 
 /// `relative` under the source tree.
 std::string source_path(const std::string& relative);
-/// config/cell-tool.yaml and config/cell-<name>.yaml as shipped (the test fails if they do not
-/// load).
+/// src/cell/presets/tool.yaml and src/cell/presets/<name>.yaml as shipped (the test fails if they
+/// do not load).
 ToolModel shipped_tool();
 CellPreset shipped_preset(const std::string& name);
 

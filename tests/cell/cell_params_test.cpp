@@ -2,9 +2,9 @@
 // with file:line:column.
 #include <gtest/gtest.h>
 
-#include "adc.hpp"
 #include "cell_fixture.hpp"
-#include "cell_params.hpp"
+#include "contourd/cell/sim/adc.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
 
 namespace contourd::cell {
 namespace {
@@ -44,7 +44,7 @@ std::string errors_of(const std::string& text, bool preset) {
 }
 
 std::string shipped_text(const std::string& name) {
-  return test::read_text(test::source_path("config/" + name));
+  return test::read_text(test::source_path("src/cell/presets/" + name));
 }
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {
@@ -54,7 +54,7 @@ std::string replace(std::string text, const std::string& from, const std::string
 }
 
 TEST(CellParams, RejectsInconsistentPresets) {
-  const std::string paper = shipped_text("cell-paper.yaml");
+  const std::string paper = shipped_text("paper.yaml");
   const std::string bad = replace(paper, "command_arrival_s: 0.012", "command_arrival_s: 0.005");
   const std::string e = errors_of(bad, true);
   EXPECT_NE(e.find(": lockstep.command_arrival_s: must be more than sensor_read_s (0.01 s): the "
@@ -71,7 +71,7 @@ TEST(CellParams, RejectsInconsistentPresets) {
 }
 
 TEST(CellParams, RejectsAnAdcSpanThatCannotMeasureTheStroke) {
-  const std::string tool = shipped_text("cell-tool.yaml");
+  const std::string tool = shipped_text("tool.yaml");
   const std::string bad = replace(tool, "mV_per_unit: 150.0", "mV_per_unit: 250.0");
   const std::string e = errors_of(bad, false);
   EXPECT_NE(e.find(": sensors.channels.dz: over the joint range +-8 mm the output spans -350 to "

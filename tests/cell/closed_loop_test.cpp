@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "adc.hpp"
 #include "cell_fixture.hpp"
+#include "contourd/cell/sim/adc.hpp"
 
 namespace contourd::cell {
 namespace {

@@ -1,14 +1,14 @@
 // The one place that sees both sides: the daemon's conventions
 // (include/contourd/control/conventions.hpp) against the virtual cell's own RAPID poses
-// (src/cell/pose.hpp, written from ABB's manual). The cell shares no geometry code with the
-// daemon, so a convention bug in either one fails here instead of passing in both.
+// (include/contourd/cell/geometry/pose.hpp, written from ABB's manual). The cell shares no geometry
+// code with the daemon, so a convention bug in either one fails here instead of passing in both.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <string>
 
+#include "contourd/cell/geometry/pose.hpp"
 #include "contourd/control/conventions.hpp"
-#include "pose.hpp"
 
 namespace contourd {
 namespace {

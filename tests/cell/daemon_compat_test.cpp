@@ -12,13 +12,13 @@
 #include <span>
 #include <stdexcept>
 
-#include "adc.hpp"
 #include "cell_fixture.hpp"
+#include "contourd/cell/sim/adc.hpp"
+#include "contourd/cell/sim/motion_model.hpp"
+#include "contourd/cell/sim/sysfs_writer.hpp"
 #include "contourd/config/loader.hpp"
 #include "contourd/io/iio_tool_sensors.hpp"
-#include "motion_model.hpp"
 #include "rapid_controller.hpp"
-#include "sysfs_writer.hpp"
 
 namespace contourd::cell {
 namespace {
@@ -159,7 +159,7 @@ TEST(DaemonCompat, StepTestConfigsAreACellConfigWithATestSignal) {
     EXPECT_EQ(c.test_signal.axis, s.axis) << s.file;
     EXPECT_EQ(c.test_signal.amplitude, s.amplitude) << s.file;
     EXPECT_EQ(c.test_signal.frequency_hz, 0.1) << s.file;
-    // 50 % of the tool's range (config/cell-tool.yaml).
+    // 50 % of the tool's range (src/cell/presets/tool.yaml).
     const ToolModel tool = test::shipped_tool();
     const double range =
         s.axis == config::TestAxis::dz ? tool.tool.stroke_mm : tool.tool.angle_range_deg;

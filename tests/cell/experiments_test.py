@@ -80,8 +80,8 @@ class StaticStepTests(unittest.TestCase):
 
 
 def stroke_mm():
-    """The shaft's travel from mid stroke (config/cell-tool.yaml tool.stroke_mm)."""
-    path = os.path.join(SOURCE, "config", "cell-tool.yaml")
+    """The shaft's travel from mid stroke (src/cell/presets/tool.yaml tool.stroke_mm)."""
+    path = os.path.join(SOURCE, "src", "cell", "presets", "tool.yaml")
     with open(path, encoding="utf-8") as f:
         return float(yaml_text.scalar(f.read(), "tool.stroke_mm", path))
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "surface.hpp"
+#include "contourd/cell/sim/surface.hpp"
 
 namespace contourd::cell {
 namespace {

@@ -1,7 +1,7 @@
 // The robot's motion in the virtual cell: time-specified fly-by moves, their seeded variability,
 // the servo lag, and StopMove / StartMove / ClearPath (what the RAPID module's HaltMotion and
 // ResumeMotion rely on). The lag of a whole step command through the module is RapidTiming.*.
-#include "motion_model.hpp"
+#include "contourd/cell/sim/motion_model.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "cell_fixture.hpp"
-#include "tool_physics.hpp"
+#include "contourd/cell/sim/tool_physics.hpp"
 
 namespace contourd::cell {
 namespace {

@@ -1,14 +1,14 @@
-// The cell's RAPID pose functions (src/cell/pose.hpp) against values worked out by hand from ABB's
-// RAPID reference manual: orient [q1, q2, q3, q4] with q1 the scalar part, PoseMult, PoseInv,
-// PoseVect, RelTool (translation in the tool frame, then about x, the new y, the new z),
-// OrientZYX (Rz Ry Rx) and EulerZYX (ey in [-90, 90]), and the slerp of a MoveL.
-// c45 = cos 45 deg = sin 45 deg = sqrt(1/2) throughout.
+// The cell's RAPID pose functions (include/contourd/cell/geometry/pose.hpp) against values worked
+// out by hand from ABB's RAPID reference manual: orient [q1, q2, q3, q4] with q1 the scalar part,
+// PoseMult, PoseInv, PoseVect, RelTool (translation in the tool frame, then about x, the new y, the
+// new z), OrientZYX (Rz Ry Rx) and EulerZYX (ey in [-90, 90]), and the slerp of a MoveL. c45 = cos
+// 45 deg = sin 45 deg = sqrt(1/2) throughout.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 
-#include "pose.hpp"
+#include "contourd/cell/geometry/pose.hpp"
 
 namespace contourd::cell {
 namespace {

@@ -1,11 +1,11 @@
-// How a run ends (src/cell/run_end.hpp): which edge is the far end of a traverse, and which end
-// completes which plan; and the truth span's counts and extremes (step_truth.hpp).
+// How a run ends (include/contourd/cell/sim/run_end.hpp): which edge is the far end of a traverse,
+// and which end completes which plan; and the truth span's counts and extremes (step_truth.hpp).
 #include <gtest/gtest.h>
 
 #include "cell_fixture.hpp"
-#include "run_end.hpp"
-#include "step_truth.hpp"
-#include "surface.hpp"
+#include "contourd/cell/sim/run_end.hpp"
+#include "contourd/cell/sim/step_truth.hpp"
+#include "contourd/cell/sim/surface.hpp"
 
 namespace contourd::cell {
 namespace {

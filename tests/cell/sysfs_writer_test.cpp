@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "cell_fixture.hpp"
-#include "sysfs_writer.hpp"
+#include "contourd/cell/sim/sysfs_writer.hpp"
 
 namespace contourd::cell {
 namespace {

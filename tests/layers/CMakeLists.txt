@@ -3,3 +3,7 @@
 add_test(NAME layers.check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check-layers)
 add_test(NAME layers.check_catches_violations
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.py ${CMAKE_SOURCE_DIR})
+# The build refuses the same includes: a probe compiled with each room's own flags.
+add_test(NAME layers.build_probe
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/build_probe_test.py ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR})

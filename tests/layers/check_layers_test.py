@@ -1,6 +1,7 @@
 """tools/check-layers on scratch trees: it passes a tree that follows its graph and names each
-kind of violation (a wrong-way include, a climbing include, a wrong-way link, a cycle, a folder
-that is no room, a stale README map) with the file and line."""
+kind of violation (a wrong-way include, a climbing include, another folder's header by its bare
+name, a wrong-way link, a cycle, a folder that is no room, a stale README map) with the file and
+line, rooms inside another room's folder (the cell's) included."""
 import os
 import shutil
 import subprocess
@@ -108,6 +109,90 @@ class CheckLayers(unittest.TestCase):
         status, out = self.tree.check()
         self.assertEqual(status, 1)
         self.assertIn("README.md: the dependency map differs from tools/layers.txt", out)
+
+
+NESTED = LAYERS + """\
+cell/geometry
+cell/rapid    cell/geometry
+cell/sim      cell/geometry
+cell          cell/geometry cell/rapid cell/sim util
+"""
+
+
+class NestedRooms(unittest.TestCase):
+    """The cell's shape: rooms in src/cell/ROOM and include/contourd/cell/ROOM, and the program
+    in the rest of src/cell."""
+
+    def setUp(self):
+        self.tree = ScratchTree()
+        self.addCleanup(self.tree.remove)
+        t = self.tree
+        t.write("tools/layers.txt", NESTED)
+        t.write("include/contourd/cell/geometry/pose.hpp", "#pragma once\n")
+        t.write("src/cell/geometry/pose.cpp", '#include "contourd/cell/geometry/pose.hpp"\n')
+        t.write("include/contourd/cell/rapid/engine.hpp",
+                '#pragma once\n#include "contourd/cell/geometry/pose.hpp"\n')
+        t.write("src/cell/rapid/lexer.hpp", "#pragma once\n")
+        t.write("src/cell/rapid/lexer.cpp",
+                '#include "lexer.hpp"\n#include "contourd/cell/rapid/engine.hpp"\n')
+        t.write("src/cell/rapid/CMakeLists.txt",
+                "add_library(contourd_cell_rapid STATIC lexer.cpp)\n"
+                "target_link_libraries(contourd_cell_rapid PUBLIC contourd_cell_geometry)\n")
+        t.write("include/contourd/cell/sim/surface.hpp", "#pragma once\n")
+        t.write("src/cell/sim/surface.cpp", '#include "contourd/cell/sim/surface.hpp"\n')
+        t.write("src/cell/controller.hpp", "#pragma once\n")
+        t.write("src/cell/main.cpp", '#include "controller.hpp"\n'
+                '#include "contourd/cell/rapid/engine.hpp"\n#include "contourd/cell/sim/surface.hpp"\n')
+        t.write("src/cell/CMakeLists.txt",
+                "add_subdirectory(rapid)\nadd_library(contourd_cell STATIC main.cpp)\n"
+                "target_link_libraries(contourd_cell PUBLIC contourd_cell_rapid contourd_cell_sim)\n")
+        t.write("README.md", "# map\n" + t.rendered_map())
+
+    def test_a_tree_with_rooms_inside_a_room_passes(self):
+        status, out = self.tree.check()
+        self.assertEqual(status, 0, out)
+
+    def test_the_map_shows_the_second_product_after_the_first(self):
+        lines = [line.split()[0] for line in self.tree.rendered_map().splitlines()[2:-1]]
+        self.assertEqual(lines, ["runtime", "io", "util", "cell", "cell/rapid", "cell/sim",
+                                 "cell/geometry"])
+
+    def test_the_engine_may_not_include_the_simulator(self):
+        self.tree.write("src/cell/rapid/lexer.cpp",
+                        '#include "lexer.hpp"\n#include "contourd/cell/sim/surface.hpp"\n')
+        status, out = self.tree.check()
+        self.assertEqual(status, 1)
+        self.assertIn("src/cell/rapid/lexer.cpp:2: room 'cell/rapid' includes "
+                      "contourd/cell/sim/surface.hpp; 'cell/rapid' may use: cell/geometry", out)
+
+    def test_a_header_of_another_folder_by_its_bare_name_fails(self):
+        self.tree.write("src/cell/rapid/lexer.cpp", '#include "lexer.hpp"\n#include "surface.hpp"\n')
+        status, out = self.tree.check()
+        self.assertEqual(status, 1)
+        self.assertIn('src/cell/rapid/lexer.cpp:2: #include "surface.hpp" reaches '
+                      'include/contourd/cell/sim/surface.hpp by its bare name', out)
+
+    def test_a_private_header_of_the_program_fails_in_an_inner_room(self):
+        self.tree.write("src/cell/sim/surface.cpp", '#include "controller.hpp"\n')
+        status, out = self.tree.check()
+        self.assertEqual(status, 1)
+        self.assertIn('src/cell/sim/surface.cpp:1: #include "controller.hpp" is not beside this '
+                      "file but src/cell/controller.hpp is: another folder's private header", out)
+
+    def test_an_inner_room_linking_the_outer_room_fails(self):
+        self.tree.write("src/cell/rapid/CMakeLists.txt",
+                        "add_library(contourd_cell_rapid STATIC lexer.cpp)\n"
+                        "target_link_libraries(contourd_cell_rapid PUBLIC contourd_cell_sim)\n")
+        status, out = self.tree.check()
+        self.assertEqual(status, 1)
+        self.assertIn("src/cell/rapid/CMakeLists.txt:2: room 'cell/rapid' links contourd_cell_sim",
+                      out)
+
+    def test_a_header_that_names_no_room_fails(self):
+        self.tree.write("src/cell/main.cpp", '#include "contourd/cell/pose.hpp"\n')
+        status, out = self.tree.check()
+        self.assertEqual(status, 1)
+        self.assertIn('src/cell/main.cpp:1: #include "contourd/cell/pose.hpp" names no room', out)
 
 
 if __name__ == "__main__":

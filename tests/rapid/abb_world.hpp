@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "rapid/engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 #include "rapid_world_specs.hpp"
 
 namespace contourd::rapid_world {

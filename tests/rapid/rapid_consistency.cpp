@@ -9,9 +9,9 @@
 #include <string>
 
 #include "abb_world.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 #include "contourd/protocol/frames.hpp"
 #include "rapid/ast.hpp"
-#include "rapid/engine.hpp"
 #include "rapid/lexer.hpp"
 #include "rapid/parser.hpp"
 

@@ -12,8 +12,8 @@ from .daemon_rig import BenchError
 
 
 def preset_timing(repo, preset):
-    """(cycle s, sensor read delay s) of a cell preset, from config/cell-<preset>.yaml."""
-    path = os.path.join(repo, "config", f"cell-{preset}.yaml")
+    """(cycle s, sensor read delay s) of a cell preset, from src/cell/presets/<preset>.yaml."""
+    path = os.path.join(repo, "src", "cell", "presets", f"{preset}.yaml")
     text = open(path).read()
     return (float(yaml_text.scalar(text, "robot.cycle_s", path)),
             float(yaml_text.scalar(text, "lockstep.sensor_read_s", path)))
@@ -21,13 +21,13 @@ def preset_timing(repo, preset):
 
 def preset_interface(repo, preset):
     """robot.interface of a cell preset: socket or egm."""
-    path = os.path.join(repo, "config", f"cell-{preset}.yaml")
+    path = os.path.join(repo, "src", "cell", "presets", f"{preset}.yaml")
     return yaml_text.scalar(open(path).read(), "robot.interface", path)
 
 
 def preset_overrides(repo, preset):
     """The daemon settings a cell preset dictates: its cycle and sensing delay, from
-    config/cell-<preset>.yaml. (The per-cycle limits are the RAPID module's; the shipped daemon
+    src/cell/presets/<preset>.yaml. (The per-cycle limits are the RAPID module's; the shipped daemon
     configurations stay inside them.)"""
     period_s, delay_s = preset_timing(repo, preset)
     return {"cycle.period_s": period_s, "cycle.sync_delay_s": delay_s}
@@ -98,8 +98,8 @@ def run(log, part, repo, build_dir, cell_bin, workdir, *, preset, cycles, name, 
                                       "config": cfg_path}))
     argv = processes.cell_argv(cell_bin, scenario_path, sysfs_dir=sysfs,
                                truth_path=os.path.join(workdir, "truth.csv"), clock="realtime",
-                               options=["--preset", preset, "--config-dir",
-                                        os.path.join(repo, "config"), "--quiet",
+                               options=["--preset", preset, "--preset-dir",
+                                        os.path.join(repo, "src", "cell", "presets"), "--quiet",
                                         "--accept-timeout-s", "5" if egm else "30",
                                         "--egm-port", str(egm_port)])
     cell = processes.start(argv, cell_log, popen=lambda argv, **kwargs: log.popen(

@@ -1,4 +1,4 @@
-# The RAPID interpreter engine (README.md): loads and runs a RAPID module for the virtual cell.
+# The RAPID engine (README.md): loads and runs a RAPID module for the virtual cell.
 # It knows the language and the pure built-ins; the cell registers the world's routines.
 add_library(contourd_cell_rapid STATIC
   builtins.cpp
@@ -22,6 +22,7 @@ add_library(contourd_cell_rapid STATIC
   routines.cpp
   types.cpp
   value.cpp)
-# Includes are "rapid/engine.hpp" from the cell (src/cell) and plain names inside this folder.
-target_include_directories(contourd_cell_rapid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(contourd_cell_rapid PUBLIC contourd_cell_pose PRIVATE Threads::Threads)
+# Its one public header is include/contourd/cell/rapid/engine.hpp (with the values it hands
+# out, value.hpp); the phases (lexer, parser, checker, interpreter, built-ins) are private here.
+contourd_room_headers(contourd_cell_rapid cell/rapid)
+target_link_libraries(contourd_cell_rapid PUBLIC contourd_cell_geometry PRIVATE Threads::Threads)

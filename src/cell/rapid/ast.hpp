@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 #include "lexer.hpp"
 
 namespace contourd::cell::rapid {

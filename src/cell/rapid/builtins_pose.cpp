@@ -1,12 +1,12 @@
-// Pose math on the cell's own poses (src/cell/pose.hpp): RelTool, Offs, OrientZYX, EulerZYX,
-// NOrient, PoseMult, PoseInv, PoseVect. Computed in binary64 from the num components, each
-// result component rounded once to num.
+// Pose math on the cell's own poses (include/contourd/cell/geometry/pose.hpp): RelTool, Offs,
+// OrientZYX, EulerZYX, NOrient, PoseMult, PoseInv, PoseVect. Computed in binary64 from the num
+// components, each result component rounded once to num.
 #include <cmath>
 #include <string>
 
 #include "builtins.hpp"
+#include "contourd/cell/geometry/pose.hpp"
 #include "errors.hpp"
-#include "pose.hpp"
 
 namespace contourd::cell::rapid {
 namespace {

@@ -1,7 +1,7 @@
 // Engine: load (lex, parse, check, evaluate the data's initial values), and the program thread
 // with the baton that passes between it and the caller's thread (engine.hpp, "Time and
 // threads").
-#include "engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 
 namespace contourd::cell::rapid {
 

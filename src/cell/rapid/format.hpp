@@ -4,7 +4,7 @@
 // number of decimals, or a mantissa with them and a two-digit exponent with \Exp).
 #include <string>
 
-#include "value.hpp"
+#include "contourd/cell/rapid/value.hpp"
 
 namespace contourd::cell::rapid {
 

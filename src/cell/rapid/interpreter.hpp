@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "ast.hpp"
-#include "engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 #include "errors.hpp"
 #include "interrupts.hpp"
 #include "predefined.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "ast.hpp"
-#include "engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 #include "types.hpp"
 
 namespace contourd::cell::rapid {

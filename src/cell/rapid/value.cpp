@@ -1,6 +1,6 @@
-#include "value.hpp"
+#include "contourd/cell/rapid/value.hpp"
 
-#include "engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 #include "types.hpp"
 
 namespace contourd::cell::rapid {

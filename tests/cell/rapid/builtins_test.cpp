@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "pose.hpp"
+#include "contourd/cell/geometry/pose.hpp"
 #include "rapid/errors.hpp"
 #include "rapid_harness.hpp"
 

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "abb_world.hpp"
-#include "pose.hpp"
+#include "contourd/cell/geometry/pose.hpp"
 #include "rapid/errors.hpp"
 #include "rapid_harness.hpp"
 

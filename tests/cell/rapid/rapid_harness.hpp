@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "rapid/engine.hpp"
+#include "contourd/cell/rapid/engine.hpp"
 
 namespace contourd::cell::rapid::testing {
 

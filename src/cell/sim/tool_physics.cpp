@@ -1,4 +1,4 @@
-#include "tool_physics.hpp"
+#include "contourd/cell/sim/tool_physics.hpp"
 
 #include <ctime>
 

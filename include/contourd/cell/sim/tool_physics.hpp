@@ -6,9 +6,9 @@
 #include <string>
 #include <variant>
 
-#include "cell_params.hpp"
-#include "pose.hpp"
-#include "surface.hpp"
+#include "contourd/cell/geometry/pose.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
+#include "contourd/cell/sim/surface.hpp"
 
 struct mjModel_;
 struct mjData_;

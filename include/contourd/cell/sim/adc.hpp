@@ -6,9 +6,9 @@
 #include <array>
 #include <cstdint>
 
-#include "cell_params.hpp"
-#include "rng.hpp"
-#include "tool_physics.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
+#include "contourd/cell/sim/rng.hpp"
+#include "contourd/cell/sim/tool_physics.hpp"
 
 namespace contourd::cell {
 

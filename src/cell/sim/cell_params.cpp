@@ -1,4 +1,4 @@
-#include "cell_params.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
 
 #include <array>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "motion_model.hpp"
+#include "contourd/cell/sim/motion_model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 # Virtual cell preset "egm": the IRC5 running rapid/ContourEGM.mod, Externally Guided Motion in
-# pose mode (src/cell/egm_controller.hpp). The controller streams an EgmRobot every 4 ms
+# pose mode (include/contourd/cell/sim/egm_controller.hpp). The controller streams an EgmRobot every 4 ms
 # (EGMActPose \SampleRate, the module's SAMPLE_RATE_MS) and puts each EgmSensor's pose, low-passed
 # at the module's LP_FILTER_HZ, on the path; the servo then follows with a pure delay, EGM's dead
 # time. The message rate is not the lag: users of EGM on IRC5 measured 70 to 80 ms from a reference

@@ -1,10 +1,10 @@
 #pragma once
 // Parameters of the virtual cell, from two files in config/:
-//   cell-<preset>.yaml  the robot controller's timing (cycle, look-ahead, servo lag, move time
+//   <preset>.yaml       the robot controller's timing (cycle, look-ahead, servo lag, move time
 //                       variability, the robot interface) and the lockstep clock's timing; what
 //                       the RAPID program decides itself (watchdog, per-cycle limits) is the
 //                       module's CONSTs, not a preset's;
-//   cell-tool.yaml      the compliant tool, its potentiometers and ADC, and the physics settings.
+//   tool.yaml           the compliant tool, its potentiometers and ADC, and the physics settings.
 // Both are validated completely before use, with file:line:column messages; every key is required
 // (the files document each value), so the structs below carry no defaults of their own.
 #include <cstdint>

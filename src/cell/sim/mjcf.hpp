@@ -15,8 +15,8 @@
 // The joint order (x, then y) turns the plate about the tool x axis, then about the new y axis.
 #include <string>
 
-#include "cell_params.hpp"
-#include "surface.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
+#include "contourd/cell/sim/surface.hpp"
 
 namespace contourd::cell {
 

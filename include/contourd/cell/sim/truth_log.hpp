@@ -10,9 +10,9 @@
 #include <string>
 #include <variant>
 
-#include "adc.hpp"
-#include "pose.hpp"
-#include "step_truth.hpp"
+#include "contourd/cell/geometry/pose.hpp"
+#include "contourd/cell/sim/adc.hpp"
+#include "contourd/cell/sim/step_truth.hpp"
 
 namespace contourd::cell {
 

@@ -1,4 +1,4 @@
-#include "egm_controller.hpp"
+#include "contourd/cell/sim/egm_controller.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 #include <variant>
 #include <vector>
 
-#include "geometry.hpp"
+#include "contourd/cell/geometry/geometry.hpp"
 
 namespace contourd::cell {
 

@@ -1,4 +1,4 @@
-#include "surface.hpp"
+#include "contourd/cell/sim/surface.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -23,7 +23,7 @@
 #include <string_view>
 #include <vector>
 
-#include "value.hpp"
+#include "contourd/cell/rapid/value.hpp"
 
 namespace contourd::cell::rapid {
 

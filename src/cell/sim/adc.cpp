@@ -1,4 +1,4 @@
-#include "adc.hpp"
+#include "contourd/cell/sim/adc.hpp"
 
 #include <algorithm>
 #include <cmath>

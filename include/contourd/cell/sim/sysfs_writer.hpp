@@ -12,8 +12,8 @@
 #include <string>
 #include <variant>
 
-#include "adc.hpp"
-#include "cell_params.hpp"
+#include "contourd/cell/sim/adc.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
 
 namespace contourd::cell {
 

@@ -1,4 +1,4 @@
-#include "truth_log.hpp"
+#include "contourd/cell/sim/truth_log.hpp"
 
 #include <cerrno>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "sysfs_writer.hpp"
+#include "contourd/cell/sim/sysfs_writer.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

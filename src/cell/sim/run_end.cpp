@@ -1,9 +1,9 @@
-#include "run_end.hpp"
+#include "contourd/cell/sim/run_end.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "surface.hpp"
+#include "contourd/cell/sim/surface.hpp"
 
 namespace contourd::cell {
 

@@ -10,9 +10,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "cell_params.hpp"
-#include "pose.hpp"
-#include "rng.hpp"
+#include "contourd/cell/geometry/pose.hpp"
+#include "contourd/cell/sim/cell_params.hpp"
+#include "contourd/cell/sim/rng.hpp"
 
 namespace contourd::cell {
 

@@ -21,7 +21,7 @@
 //
 // Rotations are right-handed (a positive angle turns y towards z about x, z towards x about y,
 // x towards y about z). MoveL interpolates the TCP linearly and the orientation by slerp.
-#include "geometry.hpp"
+#include "contourd/cell/geometry/geometry.hpp"
 
 namespace contourd::cell {
 

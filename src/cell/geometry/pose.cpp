@@ -1,4 +1,4 @@
-#include "pose.hpp"
+#include "contourd/cell/geometry/pose.hpp"
 
 #include <algorithm>
 #include <cmath>

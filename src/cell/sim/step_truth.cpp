@@ -1,4 +1,4 @@
-#include "step_truth.hpp"
+#include "contourd/cell/sim/step_truth.hpp"
 
 #include <algorithm>
 

@@ -12,7 +12,8 @@
 // - EGMRunPose starts the run (running): every EgmSensor is the TCP's reference in the base frame;
 //   it is ramped in over \RampInTime, filtered by a first-order low-pass at \LpFilter Hz, and the
 //   path is put there each step (MotionModel::guide); the servo follows with the preset's lag,
-//   which for the egm preset is EGM's dead time (config/cell-egm.yaml says where it comes from).
+//   which for the egm preset is EGM's dead time (src/cell/presets/egm.yaml says where it comes
+//   from).
 // - The run ends when the convergence condition (the measured TCP within the limits of the
 //   reference on every axis EGMRunPose selects) has held for \CondTime, by EGMStop, or with no
 //   EgmSensor for \CommTimeout (EGMRunPose then raises ERR_UDPUC_COMM and the stream stops). The
@@ -24,8 +25,8 @@
 #include <optional>
 #include <string>
 
-#include "motion_model.hpp"
-#include "pose.hpp"
+#include "contourd/cell/geometry/pose.hpp"
+#include "contourd/cell/sim/motion_model.hpp"
 
 namespace contourd::cell {
 
