@@ -3,6 +3,14 @@
 #
 # Check a file without starting anything:  contourd --check-config FILE
 #
+# Layers: this file can stay as installed while another one changes a few keys on top of it:
+#   contourd --config FILE --overlay SITE.yaml --set control.dz.P=0.2
+# applies SITE.yaml's keys, then the setting, over FILE's (maps merge key by key, any other value
+# is replaced whole, the last layer wins; SIGHUP reads every layer again). Errors name the layer
+# a key came from. contourd --print-config FILE [--overlay ...] [--set ...] prints the result,
+# each value with the file and line (or setting) it came from. The virtual cell runs this file
+# with its overlays (src/cell/presets/*.contourd.yaml).
+#
 # Rules for every key:
 # - Units are in the key names: _s seconds, _mm millimetres, _deg degrees, _mm_s mm per second,
 #   _mV millivolts.

@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include <array>
+#include <cctype>
 #include <filesystem>
 #include <limits>
 
@@ -213,6 +214,52 @@ std::optional<OperatorSpec> read_operator(MapReader& root) {
 
 namespace {
 
+/// A dotted key path of plain names (control.dz.P): what contourd's --set takes.
+bool dotted_key(const std::string& key) {
+  if (key.empty() || key.front() == '.' || key.back() == '.') return false;
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    const char c = key[i];
+    if (c == '.' ? key[i - 1] == '.' : !(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// `daemon_set`: a map of dotted keys to values, each handed to contourd as --set KEY=VALUE. The
+/// cell checks only the shape; what the keys mean is the daemon's to check (tools/run-scenario
+/// runs --check-config first).
+void read_daemon_set(MapReader& root, std::vector<std::pair<std::string, std::string>>& out) {
+  Field field;
+  const auto node = root.node("daemon_set", Need::optional, field);
+  if (!node) return;
+  yaml::Diagnostics& diag = root.diagnostics();
+  if (!node->IsMap()) {
+    diag.add(field.mark, field.path,
+             "expected a map of contourd keys to values (control.prediction.enabled: true), got " +
+                 yaml::describe_node(*node));
+    return;
+  }
+  for (auto it = node->begin(); it != node->end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+    if (!dotted_key(key)) {
+      diag.add(it->first.Mark(), field.path,
+               "a key must be a dotted path of plain names (control.dz.P), got " +
+                   yaml::describe_node(it->first));
+      continue;
+    }
+    if (!it->second.IsScalar() && !it->second.IsSequence()) {
+      diag.add(
+          it->second.Mark(), field.path + "." + key,
+          "expected a value (a number, a word or a list), got " + yaml::describe_node(it->second));
+      continue;
+    }
+    YAML::Emitter flow;
+    flow << YAML::Flow << it->second;
+    out.emplace_back(key, flow.c_str());
+  }
+}
+
 std::string beside(const std::string& scenario_path, const std::string& file) {
   const std::filesystem::path f(file);
   if (f.is_absolute()) return file;
@@ -226,7 +273,9 @@ PlannedEnd Scenario::planned_end_or_default() const {
   return speed_mm_s > 0.0 ? PlannedEnd::far_end : PlannedEnd::duration;
 }
 
-std::string Scenario::config_path() const { return beside(source_path, config); }
+std::string Scenario::config_path() const {
+  return config.empty() ? std::string() : beside(source_path, config);
+}
 
 std::string Scenario::robot_program_path() const {
   return robot_program.empty() ? std::string() : beside(source_path, robot_program);
@@ -250,7 +299,8 @@ ScenarioLoad load_scenario(const std::string& path) {
   root.number("speed_mm_s", sc.speed_mm_s, Need::required, between(0, 250, "mm/s"));
   root.number("duration_s", sc.duration_s, Need::required, yaml::above_up_to(0, 3600, "s"));
   root.integer("seed", sc.seed, Need::required, 0, std::numeric_limits<long long>::max());
-  root.text("config", sc.config, Need::required);
+  root.text("config", sc.config, Need::optional);
+  read_daemon_set(root, sc.daemon_set);
   root.text("robot_program", sc.robot_program, Need::optional);
   PlannedEnd planned = PlannedEnd::duration;
   const Field planned_field = root.choice("planned_end", planned, Need::optional, planned_ends);

@@ -1,13 +1,15 @@
 #pragma once
 // A scenario file (tools/scenarios/*.yaml): the surface, the operator input, the control mode, the
-// cycle/lag preset, speed, duration, seed, the contourd config to run and, optionally, the RAPID
-// module the robot runs. The top-level keys are fixed (tools outside the project write
-// scenarios); any other key, a wrong type or a value out of range rejects the file with
-// file:line:column and the key path. The cell uses surface, preset, seed, duration,
-// robot_program and planned_end; the scenario runner uses the rest.
+// cycle/lag preset, speed, duration, seed, what the scenario changes in contourd's configuration
+// (an overlay file, dotted-key settings) and, optionally, the RAPID module the robot runs. The
+// top-level keys are fixed (tools outside the project write scenarios); any other key, a wrong type
+// or a value out of range rejects the file with file:line:column and the key path. The cell uses
+// surface, preset, seed, duration, robot_program and planned_end; the scenario runner uses the
+// rest.
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "contourd/cell/sim/run_end.hpp"
@@ -36,7 +38,13 @@ struct Scenario {
   double speed_mm_s = 0.0;
   double duration_s = 0.0;
   std::uint64_t seed = 0;
-  std::string config;  ///< as written; relative paths are relative to the scenario's directory
+  /// Optional `config`: an overlay on the daemon's configuration for the cell
+  /// (config/contourd.yaml, src/cell/presets/cell.contourd.yaml,
+  /// src/cell/presets/<preset>.contourd.yaml), as written; relative paths are relative to the
+  /// scenario's directory. "" when absent.
+  std::string config;
+  /// Optional `daemon_set`: dotted key -> value (flow YAML), for contourd's --set, in file order.
+  std::vector<std::pair<std::string, std::string>> daemon_set;
   /// Optional `robot_program`: the RAPID module, as written ("" when the key is absent: the
   /// shipped rapid/ContourServer.mod).
   std::string robot_program;
@@ -46,7 +54,7 @@ struct Scenario {
   /// The planned end: as given, else far_end when the scenario moves the tool (speed_mm_s > 0),
   /// duration when it holds it still.
   PlannedEnd planned_end_or_default() const;
-  /// `config` resolved against the scenario file's directory.
+  /// `config` resolved against the scenario file's directory ("" when absent).
   std::string config_path() const;
   /// `robot_program` resolved the same way ("" when absent).
   std::string robot_program_path() const;

@@ -66,6 +66,12 @@ std::string surface_json(const SurfaceSpec& spec) {
 }  // namespace
 
 std::string to_json(const Scenario& s) {
+  std::string settings = "[";
+  for (std::size_t i = 0; i < s.daemon_set.size(); ++i) {
+    settings += (i ? ", [" : "[") + quoted(s.daemon_set[i].first) + ", " +
+                quoted(s.daemon_set[i].second) + "]";
+  }
+  settings += "]";
   std::string op = "{\"type\": " + quoted(to_string(s.op.type));
   if (s.op.type == OperatorType::programmed) {
     op += ", \"direction_deg\": " + number(s.op.direction_deg);
@@ -87,7 +93,7 @@ std::string to_json(const Scenario& s) {
          ",\n  \"duration_s\": " + number(s.duration_s) +
          ",\n  \"planned_end\": " + quoted(to_string(s.planned_end_or_default())) +
          ",\n  \"seed\": " + std::to_string(s.seed) +
-         ",\n  \"config\": " + quoted(s.config_path()) +
+         ",\n  \"config\": " + quoted(s.config_path()) + ",\n  \"daemon_set\": " + settings +
          ",\n  \"robot_program\": " + quoted(s.robot_program_path()) + "\n}\n";
 }
 

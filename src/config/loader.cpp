@@ -12,11 +12,12 @@
 namespace contourd::config {
 namespace {
 
-LoadResult parse_and_read(std::string_view text, const std::string& name) {
-  yaml::Diagnostics diag(name);
+constexpr std::string_view contents = "sections (cycle, control, motion, ...)";
+
+LoadResult read(const std::optional<YAML::Node>& root, const std::string& name,
+                yaml::Diagnostics& diag) {
   LoadResult result;
-  if (const auto root = yaml::parse_map_document(std::string(text), diag,
-                                                 "sections (cycle, control, motion, ...)")) {
+  if (root) {
     Config config;
     config.source_path = name;
     yaml::MapReader top = yaml::MapReader::root(*root, diag);
@@ -25,6 +26,11 @@ LoadResult parse_and_read(std::string_view text, const std::string& name) {
   }
   result.errors = diag.take_sorted();
   return result;
+}
+
+LoadResult parse_and_read(std::string_view text, const std::string& name) {
+  yaml::Diagnostics diag(name);
+  return read(yaml::parse_map_document(std::string(text), diag, contents), name, diag);
 }
 
 LoadResult internal_failure(const std::string& name, const char* what) {
@@ -60,6 +66,32 @@ LoadResult load_file(const std::string& path) {
   } catch (...) {
     return internal_failure(path, "unknown exception");
   }
+}
+
+LoadResult load(const yaml::Layers& layers) {
+  if (layers.above.empty()) return load_file(layers.base);
+  try {
+    yaml::Diagnostics diag(layers.base);
+    return read(yaml::load_layers(layers, diag, contents), layers.describe(), diag);
+  } catch (const std::exception& e) {
+    return internal_failure(layers.describe(), e.what());
+  } catch (...) {
+    return internal_failure(layers.describe(), "unknown exception");
+  }
+}
+
+Listing list(const yaml::Layers& layers) {
+  Listing listing;
+  try {
+    yaml::Diagnostics diag(layers.base);
+    if (const auto root = yaml::load_layers(layers, diag, contents)) {
+      listing.text = yaml::listing_with_origins(*root, diag);
+    }
+    listing.errors = diag.take_sorted();
+  } catch (const std::exception& e) {
+    listing.errors = internal_failure(layers.describe(), e.what()).errors;
+  }
+  return listing;
 }
 
 }  // namespace contourd::config

@@ -38,7 +38,7 @@ int run(const daemon::Options& opt) {
   // later inherits them unblocked.
   daemon::block_signals();
   const std::vector<std::string> memory_warnings = runtime::prepare_process_memory();
-  const config::LoadResult loaded = config::load_file(opt.config_path);
+  const config::LoadResult loaded = config::load(opt.config);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.message().c_str());
     return daemon::exit_invalid_config;
@@ -52,7 +52,8 @@ int run(const daemon::Options& opt) {
   std::optional<daemon::InstanceLock> instance_lock;
   if (!cfg.service.lock_file.empty()) {
     std::string error;
-    instance_lock = daemon::InstanceLock::acquire(cfg.service.lock_file, opt.config_path, error);
+    instance_lock =
+        daemon::InstanceLock::acquire(cfg.service.lock_file, opt.config.describe(), error);
     if (!instance_lock) {
       spdlog::error("{}", error);
       return daemon::exit_fatal;
@@ -96,7 +97,7 @@ int run(const daemon::Options& opt) {
 
   runtime::CycleInputs inputs;
   runtime::Cycle cycle(cfg, dev.for_cycle(), telemetry, inputs, opt.dry_run);
-  daemon::SignalThread signals(opt.config_path, cfg, inputs, telemetry, hmi_settings);
+  daemon::SignalThread signals(opt.config, cfg, inputs, telemetry, hmi_settings);
 
   // Started before the cycle thread turns real-time, so that its thread keeps normal priority.
   daemon::HmiActions hmi_actions(inputs);
@@ -192,12 +193,22 @@ int main(int argc, char** argv) {
       std::printf("contourd %s (protocol v1)\n", CONTOURD_VERSION);
       return daemon::exit_ok;
     case daemon::Action::check_config: {
-      const config::LoadResult r = config::load_file(opt->config_path);
+      const config::LoadResult r = config::load(opt->config);
       if (!r.ok()) {
         std::fprintf(stderr, "%s\n", r.message().c_str());
         return daemon::exit_invalid_config;
       }
-      std::printf("%s: valid\n", opt->config_path.c_str());
+      std::printf("%s: valid\n", opt->config.describe().c_str());
+      return daemon::exit_ok;
+    }
+    case daemon::Action::print_config: {
+      // What the files say, merged; whether it is valid is --check-config's to say.
+      const config::Listing l = config::list(opt->config);
+      if (!l.errors.empty()) {
+        std::fprintf(stderr, "%s\n", yaml::format_errors(l.errors).c_str());
+        return daemon::exit_invalid_config;
+      }
+      std::printf("# %s\n%s", opt->config.describe().c_str(), l.text.c_str());
       return daemon::exit_ok;
     }
     case daemon::Action::run:

@@ -5,8 +5,9 @@
 namespace contourd::daemon {
 
 const char* usage_text() {
-  return "usage: contourd --config FILE [--dry-run]\n"
-         "       contourd --check-config FILE\n"
+  return "usage: contourd --config FILE [--overlay FILE | --set KEY=VALUE]... [--dry-run]\n"
+         "       contourd --check-config FILE [--overlay FILE | --set KEY=VALUE]...\n"
+         "       contourd --print-config FILE [--overlay FILE | --set KEY=VALUE]...\n"
          "       contourd --version | --help\n"
          "\n"
          "Supervisory controller for robotic contour following with a compliant tool: each cycle\n"
@@ -15,6 +16,12 @@ const char* usage_text() {
          "\n"
          "  --config FILE        run with this configuration (see config/contourd.yaml)\n"
          "  --check-config FILE  validate FILE, print every error on stderr, and exit\n"
+         "  --print-config FILE  print the configuration as merged, each value with the file\n"
+         "                       (and line) or setting it came from, and exit\n"
+         "  --overlay FILE       on top of FILE: its keys replace FILE's (maps merge key by\n"
+         "                       key, any other value is replaced whole); several apply in order\n"
+         "  --set KEY=VALUE      one key on top, e.g. --set control.dz.P=0.2 (VALUE is YAML:\n"
+         "                       --set sensors.channels.dz.calibration=[[450,-8],[2850,8]])\n"
          "  --dry-run            run the whole cycle against the real devices, but send every\n"
          "                       frame with the MOTION flag cleared (the robot does not move)\n"
          "  --version            print the version and exit\n"
@@ -39,7 +46,7 @@ std::optional<Options> parse_options(int argc, char** argv, std::string& error) 
   bool have_action = false;
   auto set_action = [&](Action a) {
     if (have_action && o.action != a) {
-      error = "choose one of --config, --check-config, --version, --help";
+      error = "choose one of --config, --check-config, --print-config, --version, --help";
       return false;
     }
     o.action = a;
@@ -50,16 +57,26 @@ std::optional<Options> parse_options(int argc, char** argv, std::string& error) 
     const std::string_view arg = argv[i];
     auto value = [&](std::string& out) {
       if (i + 1 >= argc) {
-        error = std::string(arg) + " needs a FILE argument";
+        error = std::string(arg) +
+                (arg == "--set" ? " needs a KEY=VALUE argument" : " needs a FILE argument");
         return false;
       }
       out = argv[++i];
       return true;
     };
+    std::string v;
     if (arg == "--config") {
-      if (!set_action(Action::run) || !value(o.config_path)) return std::nullopt;
+      if (!set_action(Action::run) || !value(o.config.base)) return std::nullopt;
     } else if (arg == "--check-config") {
-      if (!set_action(Action::check_config) || !value(o.config_path)) return std::nullopt;
+      if (!set_action(Action::check_config) || !value(o.config.base)) return std::nullopt;
+    } else if (arg == "--print-config") {
+      if (!set_action(Action::print_config) || !value(o.config.base)) return std::nullopt;
+    } else if (arg == "--overlay") {
+      if (!value(v)) return std::nullopt;
+      o.config.above.push_back(config::Source::file(v));
+    } else if (arg == "--set") {
+      if (!value(v)) return std::nullopt;
+      o.config.above.push_back(config::Source::setting(v));
     } else if (arg == "--dry-run") {
       o.dry_run = true;
     } else if (arg == "--version") {
@@ -73,6 +90,11 @@ std::optional<Options> parse_options(int argc, char** argv, std::string& error) 
   }
   if (!have_action) {
     error = "missing --config FILE";
+    return std::nullopt;
+  }
+  if (!o.config.above.empty() && o.action != Action::run && o.action != Action::check_config &&
+      o.action != Action::print_config) {
+    error = "--overlay and --set go with --config, --check-config or --print-config";
     return std::nullopt;
   }
   if (o.dry_run && o.action != Action::run) {

@@ -3,13 +3,17 @@
 #include <optional>
 #include <string>
 
+#include "contourd/config/loader.hpp"
+
 namespace contourd::daemon {
 
-enum class Action { run, check_config, version, help };
+enum class Action { run, check_config, print_config, version, help };
 
 struct Options {
   Action action = Action::help;
-  std::string config_path;
+  /// The configuration file and the overlays and settings above it (--overlay, --set), in the
+  /// order given; SIGHUP reads them all again.
+  config::Sources config;
   bool dry_run = false;
 };
 

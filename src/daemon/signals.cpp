@@ -34,10 +34,10 @@ void block_signals() {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
-SignalThread::SignalThread(std::string config_path, const config::Config& running,
+SignalThread::SignalThread(config::Sources sources, const config::Config& running,
                            runtime::CycleInputs& inputs, runtime::TelemetryChannel& telemetry,
                            hmi::SettingsBoard& settings)
-    : config_path_(std::move(config_path)),
+    : sources_(std::move(sources)),
       running_(running),
       inputs_(inputs),
       telemetry_(telemetry),
@@ -96,11 +96,11 @@ std::string sections_needing_restart(const config::Config& running, const config
 }  // namespace
 
 void SignalThread::reload() {
-  const config::LoadResult result = config::load_file(config_path_);
+  const config::LoadResult result = config::load(sources_);
   if (!result.ok()) {
-    spdlog::error("SIGHUP: {} is invalid; keeping the running settings:\n{}", config_path_,
+    spdlog::error("SIGHUP: {} is invalid; keeping the running settings:\n{}", sources_.describe(),
                   result.message());
-    settings_.reload_refused(config_path_ + " is invalid; the running settings are kept:\n" +
+    settings_.reload_refused(sources_.describe() + " is invalid; the running settings are kept:\n" +
                              result.message());
     return;
   }
@@ -108,13 +108,13 @@ void SignalThread::reload() {
   // control.* and motion.* change at run time (a new mode through `ready`, stick in neutral);
   // everything else needs a restart, and saying so beats silently ignoring an edit.
   const std::string restart = sections_needing_restart(running_, next);
-  std::string outcome = "gains and motion reloaded from " + config_path_;
+  std::string outcome = "gains and motion reloaded from " + sources_.describe();
   if (!restart.empty()) {
     outcome += "; changes to " + restart + " take effect on restart";
     spdlog::warn(
         "SIGHUP: {}: changes to {} take effect on restart; only control.* and motion.* "
         "are reloaded",
-        config_path_, restart);
+        sources_.describe(), restart);
   }
   if (next.motion.mode != running_.motion.mode) {
     spdlog::info("SIGHUP: mode {} -> {}: the robot holds until the stick is seen in neutral",
@@ -124,7 +124,7 @@ void SignalThread::reload() {
   running_.control = next.control;
   running_.motion = next.motion;
   spdlog::info("SIGHUP: gains and motion reloaded from {}; applied at the next cycle boundary",
-               config_path_);
+               sources_.describe());
   settings_.reload_accepted(next.control, outcome);
 }
 

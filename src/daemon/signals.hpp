@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "contourd/config/config.hpp"
+#include "contourd/config/loader.hpp"
 #include "contourd/hmi/settings_board.hpp"
 #include "contourd/runtime/cycle.hpp"
 
@@ -18,7 +19,7 @@ void block_signals();
 class SignalThread {
  public:
   /// Reloads are reported on `settings` (the page shows them).
-  SignalThread(std::string config_path, const config::Config& running, runtime::CycleInputs& inputs,
+  SignalThread(config::Sources sources, const config::Config& running, runtime::CycleInputs& inputs,
                runtime::TelemetryChannel& telemetry, hmi::SettingsBoard& settings);
   ~SignalThread();
   SignalThread(const SignalThread&) = delete;
@@ -28,7 +29,7 @@ class SignalThread {
   void run();
   void reload();
 
-  std::string config_path_;
+  config::Sources sources_;  ///< read again at each SIGHUP
   config::Config running_;
   runtime::CycleInputs& inputs_;
   runtime::TelemetryChannel& telemetry_;

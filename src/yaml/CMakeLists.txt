@@ -5,6 +5,8 @@ add_library(contourd_yaml STATIC
   document.cpp
   error.cpp
   joystick_script.cpp
+  layers.cpp
+  layers_listing.cpp
   map_reader.cpp
   range.cpp
   values.cpp)

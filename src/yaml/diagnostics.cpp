@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <tuple>
 #include <utility>
 
 namespace contourd::yaml {
@@ -83,9 +84,15 @@ std::string printable(std::string_view s) {
 }
 
 void Diagnostics::add(const YAML::Mark& at, std::string key_path, std::string message) {
+  const Origin origin = origin_of(key_path);
+  add_in(origin, at, std::move(key_path), std::move(message));
+}
+
+void Diagnostics::add_in(const Origin& origin, const YAML::Mark& at, std::string key_path,
+                         std::string message) {
   Error e;
-  e.file = file_;
-  if (!at.is_null()) {
+  e.file = origin.file;
+  if (!at.is_null() && origin.has_positions) {
     e.line = at.line + 1;
     e.column = at.column + 1;
   }
@@ -93,14 +100,50 @@ void Diagnostics::add(const YAML::Mark& at, std::string key_path, std::string me
   // no terminal control sequences.
   e.key_path = printable(key_path);
   e.message = printable(message);
-  errors_.push_back(std::move(e));
+  errors_.emplace_back(origin.layer, std::move(e));
+}
+
+void Diagnostics::add_found(int layer, std::vector<Error> errors) {
+  for (Error& e : errors) errors_.emplace_back(layer, std::move(e));
+}
+
+namespace {
+
+/// `path` is `key` or lies below it ("control.dz.P" below "control.dz", not below "control.d").
+bool at_or_below(std::string_view path, std::string_view key) {
+  if (key.empty()) return true;
+  return path.starts_with(key) && (path.size() == key.size() || path[key.size()] == '.');
+}
+
+}  // namespace
+
+void Diagnostics::set_origin(const std::string& key_path, Origin origin) {
+  std::erase_if(origins_, [&](const auto& o) { return at_or_below(o.first, key_path); });
+  origins_.emplace_back(key_path, std::move(origin));
+}
+
+const Origin& Diagnostics::origin_of(std::string_view key_path) const {
+  const Origin* best = &base_;
+  std::size_t best_length = 0;
+  for (const auto& [key, origin] : origins_) {
+    if (at_or_below(key_path, key) && (best == &base_ || key.size() > best_length)) {
+      best = &origin;
+      best_length = key.size();
+    }
+  }
+  return *best;
 }
 
 std::vector<Error> Diagnostics::take_sorted() {
-  std::stable_sort(errors_.begin(), errors_.end(), [](const Error& a, const Error& b) {
-    return std::pair(a.line, a.column) < std::pair(b.line, b.column);
+  std::stable_sort(errors_.begin(), errors_.end(), [](const auto& a, const auto& b) {
+    return std::tuple(a.first, a.second.line, a.second.column) <
+           std::tuple(b.first, b.second.line, b.second.column);
   });
-  return std::move(errors_);
+  std::vector<Error> sorted;
+  sorted.reserve(errors_.size());
+  for (auto& [layer, error] : errors_) sorted.push_back(std::move(error));
+  errors_.clear();
+  return sorted;
 }
 
 }  // namespace contourd::yaml

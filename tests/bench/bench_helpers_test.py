@@ -313,9 +313,9 @@ class PredictionSideBySideTest(unittest.TestCase):
         for timing in ("paper", "fast"):
             self.assertIn(timing, names)
             self.assertIn(timing + ", prediction", names)
-        for _, _, config in sweep.SWEEPS:
-            if config is not None:
-                self.assertTrue(os.path.exists(os.path.join(REPO, "config", config)), config)
+        for name, _, sets in sweep.SWEEPS:
+            self.assertEqual("control.prediction.enabled=true" in sets, "prediction" in name,
+                             name)
 
 
 class InterfacesTest(unittest.TestCase):

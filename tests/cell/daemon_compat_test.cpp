@@ -1,16 +1,19 @@
-// The cell and the daemon agree without talking to each other: config/cell-contourd.yaml (the
-// daemon's config for the virtual cell) and config/cell-contourd-paper.yaml (the same with
-// prediction off) load with the daemon's own loader and match the tool's sensors and the paper
-// preset's timing, and the daemon's own IIO reader, pointed at the cell's sysfs tree, reads back
-// the joint positions the cell encoded.
+// The cell and the daemon agree without talking to each other: the daemon's configuration for the
+// cell (the shipped config/contourd.yaml with src/cell/presets/cell.contourd.yaml and each preset's
+// PRESET.contourd.yaml on top, and every scenario's own settings on those) loads with the daemon's
+// own loader and matches the tool's sensors and each preset's timing, and the daemon's own IIO
+// reader, pointed at the cell's sysfs tree, reads back the joint positions the cell encoded.
 #include <gtest/gtest.h>
 
-#include <memory>
-#include <variant>
-
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <memory>
 #include <span>
 #include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
 
 #include "cell_fixture.hpp"
 #include "contourd/cell/sim/adc.hpp"
@@ -19,71 +22,83 @@
 #include "contourd/config/loader.hpp"
 #include "contourd/io/iio_tool_sensors.hpp"
 #include "rapid_controller.hpp"
+#include "scenario.hpp"
 
 namespace contourd::cell {
 namespace {
 
-config::Config load_config(const char* file) {
-  const config::LoadResult daemon = config::load_file(test::source_path(file));
-  if (!daemon.ok()) ADD_FAILURE() << file << ": " << daemon.message();
-  return daemon.ok() ? *daemon.config : config::Config{};
+constexpr std::array<const char*, 3> presets{"paper", "fast", "egm"};
+
+/// The daemon's configuration for the cell with `preset`, and `above` on top (overlays, settings).
+config::Sources cell_sources(const std::string& preset, std::vector<config::Source> above = {}) {
+  config::Sources s;
+  s.base = test::source_path("config/contourd.yaml");
+  s.above.push_back(config::Source::file(test::source_path("src/cell/presets/cell.contourd.yaml")));
+  s.above.push_back(
+      config::Source::file(test::source_path("src/cell/presets/" + preset + ".contourd.yaml")));
+  for (config::Source& a : above) s.above.push_back(std::move(a));
+  return s;
 }
 
-config::Config cell_daemon_config() { return load_config("config/cell-contourd.yaml"); }
-
-/// A configuration's text after its header comment (up to the first blank line).
-std::string body_of(const char* file) {
-  const std::string text = test::read_text(test::source_path(file));
-  const std::string body = text.substr(text.find("\n\n") + 2);
-  return body.substr(0, body.find_last_not_of('\n') + 1);
+config::Config load_cell(const std::string& preset, std::vector<config::Source> above = {}) {
+  const config::LoadResult r = config::load(cell_sources(preset, std::move(above)));
+  if (!r.ok()) ADD_FAILURE() << preset << ": " << r.message();
+  return r.ok() ? *r.config : config::Config{};
 }
 
-TEST(DaemonCompat, TheCellConfigIsThePapersWithThePredictiveModeOn) {
-  const config::Config c = cell_daemon_config();
-  const config::Config paper = load_config("config/cell-contourd-paper.yaml");
-  EXPECT_TRUE(c.prediction.enabled);
-  EXPECT_EQ(c.prediction.lag_source, control::LagSource::robot);
-  EXPECT_FALSE(paper.prediction.enabled);
-  // Line for line the paper's, with the prediction block added to the control section.
-  std::string text = body_of("config/cell-contourd.yaml");
-  const std::size_t from = text.find("  # The predictive mode");
-  const std::size_t to = text.find("\n  dz:\n");
-  ASSERT_NE(from, std::string::npos);
-  ASSERT_NE(to, std::string::npos);
-  text.erase(from, to + 1 - from);
-  EXPECT_EQ(text, body_of("config/cell-contourd-paper.yaml"));
-}
-
-TEST(DaemonCompat, DaemonConfigForTheCellMatchesTheToolAndTheTiming) {
-  const config::Config c = cell_daemon_config();
+TEST(DaemonCompat, DaemonConfigForTheCellMatchesTheToolAndEachPresetsTiming) {
   const ToolModel tool = test::shipped_tool();
-  const CellPreset paper = test::shipped_preset("paper");
-
-  EXPECT_EQ(c.sync.source, config::SyncSource::robot);
-  EXPECT_EQ(c.robot.host, "127.0.0.1");
-  EXPECT_EQ(c.sensors.device, adc_device_name);
-  EXPECT_DOUBLE_EQ(c.cycle.period_s, paper.robot.cycle_s);
-  EXPECT_DOUBLE_EQ(c.cycle.sync_delay_s, paper.lockstep.sensor_read_s);
-  // The daemon's two-point line gives back the joint position the cell encoded.
-  struct Axis {
-    const io::IioChannelOptions& daemon;
-    const AdcChannelParams& cell;
-  };
-  for (const Axis& a :
-       {Axis{c.sensors.dz, tool.sensors.dz}, Axis{c.sensors.theta_x, tool.sensors.theta_x},
-        Axis{c.sensors.theta_y, tool.sensors.theta_y}}) {
-    EXPECT_EQ(a.daemon.index, a.cell.index);
-    const auto& p = a.daemon.calibration;
-    for (const double value : {-5.0, 0.0, 3.0}) {
-      const double mV = a.cell.mid_mV + a.cell.mV_per_unit * value;
-      const double back =
-          p[0].value + (mV - p[0].mV) * (p[1].value - p[0].value) / (p[1].mV - p[0].mV);
-      EXPECT_NEAR(back, value, 1e-9) << "channel " << a.cell.index;
+  for (const char* preset : presets) {
+    SCOPED_TRACE(preset);
+    const config::Config c = load_cell(preset);
+    const CellPreset timing = test::shipped_preset(preset);
+    EXPECT_EQ(c.sync.source, config::SyncSource::robot);
+    EXPECT_EQ(c.robot.host, "127.0.0.1");
+    EXPECT_EQ(c.sensors.device, adc_device_name);
+    EXPECT_EQ(c.robot.interface == config::RobotInterface::egm,
+              timing.robot.interface == RobotInterface::egm);
+    EXPECT_DOUBLE_EQ(c.cycle.period_s, timing.robot.cycle_s);
+    EXPECT_DOUBLE_EQ(c.cycle.sync_delay_s, timing.lockstep.sensor_read_s);
+    EXPECT_FALSE(c.prediction.enabled) << "the paper's law unless a scenario turns it on";
+    // The daemon's two-point line gives back the joint position the cell encoded.
+    struct Axis {
+      const io::IioChannelOptions& daemon;
+      const AdcChannelParams& cell;
+    };
+    for (const Axis& a :
+         {Axis{c.sensors.dz, tool.sensors.dz}, Axis{c.sensors.theta_x, tool.sensors.theta_x},
+          Axis{c.sensors.theta_y, tool.sensors.theta_y}}) {
+      EXPECT_EQ(a.daemon.index, a.cell.index);
+      const auto& p = a.daemon.calibration;
+      for (const double value : {-5.0, 0.0, 3.0}) {
+        const double mV = a.cell.mid_mV + a.cell.mV_per_unit * value;
+        const double back =
+            p[0].value + (mV - p[0].mV) * (p[1].value - p[0].value) / (p[1].mV - p[0].mV);
+        EXPECT_NEAR(back, value, 1e-9) << "channel " << a.cell.index;
+      }
     }
+    // Any reading within the tool's travel is inside the daemon's fault limits.
+    EXPECT_GT(c.sensors.dz_range_mm, tool.tool.stroke_mm);
+    EXPECT_GT(c.sensors.theta_range_deg, tool.tool.angle_range_deg);
   }
-  // Any reading within the tool's travel is inside the daemon's fault limits.
-  EXPECT_GT(c.sensors.dz_range_mm, tool.tool.stroke_mm);
-  EXPECT_GT(c.sensors.theta_range_deg, tool.tool.angle_range_deg);
+}
+
+TEST(DaemonCompat, TheCellsOverlaysChangeNoKeyOfTheShippedFileTheyDoNotName) {
+  // What the overlays do not name stays the shipped file's: the lag bound of the links, the
+  // fault limits, the telemetry.
+  const config::LoadResult shipped = config::load_file(test::source_path("config/contourd.yaml"));
+  ASSERT_TRUE(shipped.ok()) << shipped.message();
+  const config::Config& s = *shipped.config;
+  for (const char* preset : presets) {
+    SCOPED_TRACE(preset);
+    const config::Config c = load_cell(preset);
+    EXPECT_EQ(c.sync.timeout_s, s.sync.timeout_s);
+    EXPECT_EQ(c.robot.max_commands_behind, s.robot.max_commands_behind);
+    EXPECT_EQ(c.sensors.stuck_after_s, s.sensors.stuck_after_s);
+    EXPECT_EQ(c.motion.joystick_deadzone, s.motion.joystick_deadzone);
+    EXPECT_EQ(c.telemetry.queue_capacity, s.telemetry.queue_capacity);
+    EXPECT_EQ(c.safety.workspace_x_mm, s.safety.workspace_x_mm);
+  }
 }
 
 /// The shipped RAPID module's CONSTs, read by loading it as the cell does.
@@ -111,77 +126,80 @@ class ShippedModule : private ProgramOutput {
 };
 
 // Every step the daemon may send is one the robot accepts: its clamps stay inside the module's
-// limits at the configuration's own cycle, for each shipped cell configuration.
+// limits at the configuration's own cycle, for each socket preset, with prediction and without.
 TEST(DaemonCompat, TheDaemonsClampsStayInsideTheModulesLimits) {
   const ShippedModule module;
-  for (const char* file :
-       {"config/cell-contourd.yaml", "config/cell-contourd-paper.yaml",
-        "config/cell-contourd-fast.yaml", "config/cell-contourd-fast-predictive.yaml"}) {
-    const config::LoadResult r = config::load_file(test::source_path(file));
-    ASSERT_TRUE(r.ok()) << r.message();
-    const config::Config& c = *r.config;
-    const double t = c.cycle.period_s;
-    EXPECT_GE(t, module.constant("MOVE_TIME_MIN_S")) << file;
-    EXPECT_LE(t, module.constant("MOVE_TIME_MAX_S")) << file;
-    EXPECT_LE(c.safety.max_step_mm, module.constant("MAX_STEP_MM")) << file;
-    EXPECT_LE(c.safety.max_step_mm, module.constant("MAX_SPEED_MM_S") * t * (1 + 1e-6)) << file;
-    EXPECT_LE(c.safety.max_rotation_step_deg, module.constant("MAX_ROTATION_STEP_DEG")) << file;
-    // Both axes at their clamp at once.
-    EXPECT_LE(std::sqrt(2.0) * c.safety.max_rotation_step_deg,
-              module.constant("MAX_ROTATION_SPEED_DEG_S") * t)
-        << file;
-    EXPECT_LE(c.sensors.dz_range_mm, module.constant("DZ_RANGE_MM")) << file;
+  for (const char* preset : {"paper", "fast"}) {
+    for (const bool prediction : {false, true}) {
+      SCOPED_TRACE(std::string(preset) + (prediction ? ", prediction" : ""));
+      std::vector<config::Source> above;
+      if (prediction) above.push_back(config::Source::setting("control.prediction.enabled=true"));
+      const config::Config c = load_cell(preset, std::move(above));
+      const double t = c.cycle.period_s;
+      EXPECT_GE(t, module.constant("MOVE_TIME_MIN_S"));
+      EXPECT_LE(t, module.constant("MOVE_TIME_MAX_S"));
+      EXPECT_LE(c.safety.max_step_mm, module.constant("MAX_STEP_MM"));
+      EXPECT_LE(c.safety.max_step_mm, module.constant("MAX_SPEED_MM_S") * t * (1 + 1e-6));
+      EXPECT_LE(c.safety.max_rotation_step_deg, module.constant("MAX_ROTATION_STEP_DEG"));
+      // Both axes at their clamp at once.
+      EXPECT_LE(std::sqrt(2.0) * c.safety.max_rotation_step_deg,
+                module.constant("MAX_ROTATION_SPEED_DEG_S") * t);
+      EXPECT_LE(c.sensors.dz_range_mm, module.constant("DZ_RANGE_MM"));
+    }
   }
 }
 
-TEST(DaemonCompat, StepTestConfigsAreACellConfigWithATestSignal) {
-  struct Step {
-    const char* file;
-    config::TestAxis axis;
-    double amplitude;
-    const char* base;  ///< the configuration it adds the test signal to
-  };
-  const char* paper = "config/cell-contourd-paper.yaml";
-  for (const Step& s :
-       {Step{"config/cell-step-dz.yaml", config::TestAxis::dz, 4.0, paper},
-        Step{"config/cell-step-theta-x.yaml", config::TestAxis::theta_x, 6.0, paper},
-        Step{"config/cell-step-theta-y.yaml", config::TestAxis::theta_y, 6.0, paper},
-        Step{"config/cell-step-dz-predictive.yaml", config::TestAxis::dz, 4.0,
-             "config/cell-contourd.yaml"},
-        Step{"config/cell-step-theta-x-predictive.yaml", config::TestAxis::theta_x, 6.0,
-             "config/cell-contourd.yaml"},
-        Step{"config/cell-step-theta-y-predictive.yaml", config::TestAxis::theta_y, 6.0,
-             "config/cell-contourd.yaml"}}) {
-    const config::Config base = load_config(s.base);
-    const config::LoadResult r = config::load_file(test::source_path(s.file));
-    ASSERT_TRUE(r.ok()) << r.message();
-    const config::Config& c = *r.config;
-    EXPECT_EQ(c.test_signal.axis, s.axis) << s.file;
-    EXPECT_EQ(c.test_signal.amplitude, s.amplitude) << s.file;
-    EXPECT_EQ(c.test_signal.frequency_hz, 0.1) << s.file;
-    // 50 % of the tool's range (src/cell/presets/tool.yaml).
-    const ToolModel tool = test::shipped_tool();
-    const double range =
-        s.axis == config::TestAxis::dz ? tool.tool.stroke_mm : tool.tool.angle_range_deg;
-    EXPECT_DOUBLE_EQ(s.amplitude, 0.5 * range) << s.file;
-    // Everything else as in its base: the base's text after the header comment.
-    const std::string text = test::read_text(test::source_path(s.file));
-    EXPECT_NE(text.find(body_of(s.base)), std::string::npos)
-        << s.file << " no longer contains " << s.base;
-    EXPECT_EQ(c.prediction, base.prediction) << s.file;
-    EXPECT_EQ(c.cycle.period_s, base.cycle.period_s);
-    EXPECT_EQ(c.sync.source, base.sync.source);
-    EXPECT_EQ(c.control.dz.P, base.control.dz.P);
-    EXPECT_EQ(c.control.theta_x.P, base.control.theta_x.P);
-    EXPECT_EQ(c.sensors.dz.calibration[1].mV, base.sensors.dz.calibration[1].mV);
-    EXPECT_EQ(c.sensors.theta_y.calibration[0].value, base.sensors.theta_y.calibration[0].value);
-    EXPECT_EQ(c.robot.host, base.robot.host);
+/// The scenario's own layers: its `config` overlay and its `daemon_set`, as tools/run-scenario
+/// hands them to the daemon.
+std::vector<config::Source> scenario_layers(const Scenario& sc) {
+  std::vector<config::Source> above;
+  if (!sc.config.empty()) above.push_back(config::Source::file(sc.config_path()));
+  for (const auto& [key, value] : sc.daemon_set) {
+    above.push_back(config::Source::setting(key + "=" + value));
   }
+  return above;
+}
+
+// Every shipped scenario's configuration loads: the shipped file, the cell's overlays, and the
+// scenario's own settings; the static step tests' signal is half the tool's range on its axis.
+TEST(DaemonCompat, EveryScenariosDaemonConfigurationLoads) {
+  const ToolModel tool = test::shipped_tool();
+  int steps = 0;
+  int predictive = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(test::source_path("tools/scenarios"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const ScenarioLoad loaded = load_scenario(entry.path().string());
+    ASSERT_TRUE(loaded.scenario) << loaded.errors;
+    const Scenario& sc = *loaded.scenario;
+    const config::Config c = load_cell(to_string(sc.preset), scenario_layers(sc));
+    const CellPreset timing = test::shipped_preset(to_string(sc.preset));
+    EXPECT_DOUBLE_EQ(c.cycle.period_s, timing.robot.cycle_s);
+    if (c.prediction.enabled) ++predictive;
+    if (c.test_signal.axis == config::TestAxis::none) continue;
+    ++steps;
+    const double range = c.test_signal.axis == config::TestAxis::dz ? tool.tool.stroke_mm
+                                                                    : tool.tool.angle_range_deg;
+    EXPECT_DOUBLE_EQ(c.test_signal.amplitude, 0.5 * range);
+    EXPECT_EQ(c.test_signal.frequency_hz, 0.1);
+    EXPECT_EQ(sc.speed_mm_s, 0.0) << "a static step test holds the TCP still";
+  }
+  EXPECT_GE(steps, 7) << "the static step tests: dz, theta_x, theta_y, with prediction, EGM";
+  EXPECT_GE(predictive, 5);
+}
+
+TEST(DaemonCompat, AScenariosSettingTheDaemonRefusesNamesItsKey) {
+  const config::LoadResult r =
+      config::load(cell_sources("paper", {config::Source::setting("control.dz.P=-1")}));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("--set control.dz.P=-1: control.dz.P: "), std::string::npos)
+      << r.message();
 }
 
 TEST(DaemonCompat, TheDaemonsIioReaderReadsTheCellsSensors) {
   test::TempDir dir;
-  config::SensorsConfig sensors = cell_daemon_config().sensors;
+  config::SensorsConfig sensors = load_cell("paper").sensors;
   sensors.sysfs_root = dir.file("sysfs");
   SensorParams params = test::shipped_tool().sensors;
   params.noise_counts_rms = 0.0;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The predictive mode (issue 14) against the paper's law, rerun in lockstep against the virtual
+"""The predictive mode against the paper's law, rerun in lockstep against the virtual
 cell and asserted from the ground truth of summary.json. What it holds today (the README's
 control section gives the figures and the goals it does not reach yet):
 
@@ -34,7 +34,7 @@ import unittest
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from harness import paths, results, scenario as scenarios  # noqa: E402
+from harness import paths, results, scenario as scenarios, yaml_text  # noqa: E402
 from traverse_checks import assert_kept  # noqa: E402
 
 SOURCE, BUILD = sys.argv[1], sys.argv[2]
@@ -90,13 +90,15 @@ class PredictiveDynamicTests(unittest.TestCase):
         self.check_lag(s)
 
     def test_the_configurations_measure_the_lag_from_the_robot(self):
-        for name in ("cell-contourd.yaml", "cell-contourd-fast-predictive.yaml",
-                     "cell-step-dz-predictive.yaml", "cell-step-theta-x-predictive.yaml",
-                     "cell-step-theta-y-predictive.yaml"):
-            with open(os.path.join(SOURCE, "config", name)) as f:
-                text = f.read()
-            self.assertIn("lag_source: robot", text, name)
-            self.assertNotIn("lag_s:", text.replace("servo_lag_s:", ""), name)
+        daemon_bin = os.path.join(BUILD, "bin", "contourd")
+        cell_bin = os.path.join(BUILD, "bin", "contour-cell")
+        for name in ("dynamic-75-predictive", "dynamic-250-fast-predictive",
+                     "step-dz-predictive", "step-theta-x-predictive", "step-theta-y-predictive"):
+            scenario, _ = scenarios.describe(cell_bin, paths.scenario(name))
+            lines = scenarios.effective_config(daemon_bin, scenarios.daemon_sources(scenario))
+            get = lambda key: yaml_text.get_value(lines, key)  # noqa: E731
+            self.assertEqual(get("control.prediction.enabled"), "true", name)
+            self.assertEqual(get("control.prediction.lag_source"), "robot", name)
 
     def test_the_two_wave_object_slows_and_stays_in_range_longer_than_the_papers_law(self):
         s, _ = run("stress-wave250-75-predictive")

@@ -3,8 +3,10 @@
 scenario; every output file is written, summary.json holds the keys the issue lists with values
 that fit the scenario, and the plots are PNG files. The same run planned to reach the far end
 (it cannot: the tool stands still) writes everything, says `completed: false` and why, and exits
-3. A RAPID module with a syntax error makes contour-cell exit 2 with the error's
-file:line:column, and run-scenario print it and fail.
+3. The engineer's --config overlay and --set key reach the daemon on top of the scenario's
+configuration, and the merged contourd.yaml names where each came from; a key the daemon refuses
+fails the run with exit 2 and the daemon's message. A RAPID module with a syntax error makes
+contour-cell exit 2 with the error's file:line:column, and run-scenario print it and fail.
 
     run_scenario_test.py SOURCE_DIR CONTOUR_CELL CONTOURD
 """
@@ -28,10 +30,14 @@ def check(ok, what):
         failures.append(what)
 
 
-with tempfile.TemporaryDirectory() as out:
+with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as work:
     scenario = os.path.join(source, "tests/cell/data/runner-smoke.yaml")
+    gains = os.path.join(work, "gains.yaml")
+    with open(gains, "w", encoding="utf-8") as f:
+        f.write("control:\n  theta_x:\n    P: 0.07\n")
     # command() runs the script on the interpreter running this test (CMake's python3).
-    r = subprocess.run(scenarios.command(scenario, out), env=env,
+    r = subprocess.run(scenarios.command(scenario, out) +
+                       ["--config", gains, "--set", "control.dz.P=0.05"], env=env,
                        capture_output=True, text=True, timeout=120)
     check(r.returncode == 0, f"exit status {r.returncode}: {r.stderr}")
     for name in ("run.csv", "truth.csv", "summary.json", "contourd.yaml", "graph2-sensors.png",
@@ -68,12 +74,29 @@ with tempfile.TemporaryDirectory() as out:
         config = f.read()
     check("sysfs_root: " + os.path.join(out, "sysfs") in config, "sysfs_root not set")
     check("mode: shared" in config, "mode not set")
+    lines = config.splitlines()
+    check(any(line.strip().startswith("P: 0.07") and gains + ":3" in line for line in lines),
+          "the --config overlay's theta_x.P is not in the merged configuration with its origin")
+    check(any(line.strip().startswith("P: 0.05") and "--set control.dz.P=0.05" in line
+              for line in lines),
+          "the --set key is not in the merged configuration with its origin")
+    check(any(line.strip().startswith("enabled: true") and
+              "--set control.prediction.enabled=true" in line for line in lines),
+          "the scenario's daemon_set is not in the merged configuration")
+
+# A key the daemon refuses: exit 2, the daemon's own message naming the setting.
+with tempfile.TemporaryDirectory() as out:
+    r = subprocess.run(scenarios.command(os.path.join(source, "tests/cell/data/runner-smoke.yaml"),
+                                         out) + ["--set", "control.dz.P=-1"],
+                       env=env, capture_output=True, text=True, timeout=120)
+    check(r.returncode == 2, f"run-scenario with a refused key: exit {r.returncode}: {r.stderr}")
+    check("--set control.dz.P=-1: control.dz.P: -1 is out of range" in r.stderr,
+          f"run-scenario does not print the daemon's message: {r.stderr!r}")
 
 # The same run, planned to reach the far end of the surface: it ends with its duration instead.
 with tempfile.TemporaryDirectory() as out:
     with open(os.path.join(source, "tests/cell/data/runner-smoke.yaml"), encoding="utf-8") as f:
-        text = f.read().replace("config: ../../../config/", "config: " +
-                                os.path.join(source, "config") + "/")
+        text = f.read()
     planned = os.path.join(out, "far-end.yaml")
     with open(planned, "w", encoding="utf-8") as f:
         f.write(text + "planned_end: far_end\n")

@@ -19,7 +19,7 @@ const std::string sine_surface =
 const std::string programmed_operator = "operator:\n  type: programmed\n  direction_deg: 0\n";
 const std::string rest =
     "mode: programmed\npreset: paper\nspeed_mm_s: 75\nduration_s: 12\nseed: 7\n"
-    "config: ../../config/cell-contourd.yaml\n";
+    "config: ../gains.yaml\n";
 
 /// `text` with the line beginning with `key` replaced by `replacement` (removed when empty).
 std::string replace_line(std::string text, const std::string& key, const std::string& replacement) {
@@ -58,8 +58,8 @@ TEST(ScenarioLoader, ReadsAValidSineScenario) {
   EXPECT_EQ(s.speed_mm_s, 75.0);
   EXPECT_EQ(s.duration_s, 12.0);
   EXPECT_EQ(s.seed, 7u);
-  EXPECT_EQ(s.config_path(),
-            (dir.path() / "../../config/cell-contourd.yaml").lexically_normal().string());
+  EXPECT_EQ(s.config_path(), (dir.path() / "../gains.yaml").lexically_normal().string());
+  EXPECT_TRUE(s.daemon_set.empty());
 }
 
 TEST(ScenarioLoader, ReadsProfileAndJoystickForms) {
@@ -100,6 +100,36 @@ config: /etc/contourd.yaml
   EXPECT_EQ(r.scenario->config_path(), "/etc/contourd.yaml");
 }
 
+TEST(ScenarioLoader, ReadsTheDaemonsSettingsAsFlowYamlInFileOrderAndNoOverlay) {
+  TempDir dir;
+  const std::string path = dir.write(
+      "s.yaml", sine_surface + programmed_operator + replace_line(rest, "config:", "") +
+                    "daemon_set:\n  control.prediction.enabled: true\n  test_signal.axis: dz\n"
+                    "  sensors.channels.dz.calibration: [[450, -8], [2850, 8]]\n"
+                    "  hmi.listen: \"\"\n");
+  const ScenarioLoad r = load_scenario(path);
+  ASSERT_TRUE(r.scenario.has_value()) << r.errors;
+  EXPECT_EQ(r.scenario->config_path(), "");
+  using Setting = std::pair<std::string, std::string>;
+  EXPECT_EQ(r.scenario->daemon_set,
+            (std::vector<Setting>{{"control.prediction.enabled", "true"},
+                                  {"test_signal.axis", "dz"},
+                                  {"sensors.channels.dz.calibration", "[[450, -8], [2850, 8]]"},
+                                  {"hmi.listen", "\"\""}}));
+}
+
+TEST(ScenarioLoader, RejectsDaemonSettingsThatAreNoKeyPathsOrNoValues) {
+  const std::string base = sine_surface + programmed_operator + rest;
+  EXPECT_EQ(errors_of(base + "daemon_set: [a, b]\n"),
+            "F:16:13: daemon_set: expected a map of contourd keys to values "
+            "(control.prediction.enabled: true), got a list");
+  EXPECT_EQ(errors_of(base + "daemon_set:\n  control..P: 1\n  control.dz:\n    P: 2\n"),
+            "F:17:3: daemon_set: a key must be a dotted path of plain names (control.dz.P), got "
+            "'control..P'\n"
+            "F:19:5: daemon_set.control.dz: expected a value (a number, a word or a list), got a "
+            "map");
+}
+
 TEST(ScenarioLoader, ReadsAGrid) {
   TempDir dir;
   const std::string grid =
@@ -118,7 +148,7 @@ TEST(ScenarioLoader, ReadsAGrid) {
 TEST(ScenarioLoader, RejectsAnUnknownTopLevelKey) {
   EXPECT_EQ(errors_of(sine_surface + programmed_operator + rest + "colour: red\n"),
             "F:16:1: colour: unknown key; allowed keys: surface, operator, mode, preset, "
-            "speed_mm_s, duration_s, seed, config, robot_program, planned_end");
+            "speed_mm_s, duration_s, seed, config, daemon_set, robot_program, planned_end");
 }
 
 TEST(ScenarioLoader, RejectsAMissingKey) {
@@ -198,7 +228,7 @@ TEST(ScenarioLoader, ReportsEveryErrorInFileOrder) {
       "F:4:13: surface.width_mm: -1 is out of range; allowed more than 0, up to 5000 mm\n"
       "F:11:9: preset: '3' is not allowed; allowed: paper, fast, egm\n"
       "F:16:1: extra: unknown key; allowed keys: surface, operator, mode, preset, "
-      "speed_mm_s, duration_s, seed, config, robot_program, planned_end");
+      "speed_mm_s, duration_s, seed, config, daemon_set, robot_program, planned_end");
 }
 
 TEST(ScenarioLoader, RejectsUnreadableAndMalformedFiles) {
@@ -221,7 +251,7 @@ TEST(ScenarioLoader, LoadsEveryShippedScenario) {
     if (entry.path().extension() != ".yaml") continue;
     const ScenarioLoad r = load_scenario(entry.path().string());
     EXPECT_TRUE(r.scenario.has_value()) << r.errors;
-    if (r.scenario) {
+    if (r.scenario && !r.scenario->config.empty()) {
       EXPECT_TRUE(std::filesystem::exists(r.scenario->config_path()))
           << entry.path() << ": config " << r.scenario->config_path() << " does not exist";
     }

@@ -336,6 +336,45 @@ TEST_F(DaemonTest, SighupReloadsGoodGainsAndKeepsThemOnABadFile) {
   EXPECT_EQ(daemon->wait(5s), 0);
 }
 
+TEST_F(DaemonTest, AnOverlayAndASettingApplyAndSighupReadsThemAllAgain) {
+  write_config({{"control.dz.P", "0.3"},
+                {"control.dz.I", "0"},
+                {"control.dz.D", "0"},
+                {"control.theta_x.I", "0"},
+                {"control.theta_x.D", "0"}});
+  const std::string overlay = dir_ + "/gains.yaml";
+  fakes::write_file(overlay, "control:\n  dz:\n    P: 0.5\n");
+  auto daemon = start({"--overlay", overlay, "--set", "control.theta_x.P=0.2"});
+  for (int k = 0; k < 5; ++k) cycle(1.0, 0, 0);
+  EXPECT_NEAR(cycle(1.0, 0, 0).ddz_mm, 0.5, 1e-5) << "the overlay's P over the base file's";
+  EXPECT_NEAR(cycle(0, 1.0, 0).dtheta_x_deg, 0.2, 1e-5) << "the setting's P";
+
+  // The overlay changes; SIGHUP reads the base, the overlay and the setting again.
+  fakes::write_file(overlay, "control:\n  dz:\n    P: 0.4\n");
+  daemon->signal(SIGHUP);
+  bool applied = false;
+  for (int k = 0; k < 50 && !applied; ++k) {
+    applied = std::abs(cycle(1.0, 0, 0).ddz_mm - 0.4) < 1e-5;
+    if (!applied) std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(applied) << daemon->stderr_text();
+  EXPECT_NE(daemon->stderr_text().find("reloaded from " + config_path_ + " + " + overlay +
+                                       " + --set control.theta_x.P=0.2"),
+            std::string::npos)
+      << daemon->stderr_text();
+
+  // A broken overlay keeps the running settings and names the overlay.
+  fakes::write_file(overlay, "control:\n  dz:\n    P: -1\n");
+  daemon->signal(SIGHUP);
+  std::this_thread::sleep_for(300ms);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(cycle(1.0, 0, 0).ddz_mm, 0.4, 1e-5);
+  EXPECT_NE(daemon->stderr_text().find(overlay + ":3:8: control.dz.P: -1 is out of range"),
+            std::string::npos)
+      << daemon->stderr_text();
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait(5s), 0);
+}
+
 TEST_F(DaemonTest, ReconnectsAfterTheRobotClosesAndRestartsSeqAtOne) {
   write_config();
   auto daemon = start();
@@ -523,6 +562,54 @@ TEST(DaemonCommandLine, CheckConfigExitStatuses) {
     DaemonProcess p(fakes::contourd_binary(), {"--version"}, dir);
     EXPECT_EQ(p.wait(5s), 0);
     EXPECT_NE(p.stdout_text().find("contourd "), std::string::npos);
+  }
+}
+
+TEST(DaemonCommandLine, OverlaysAndSettingsAreCheckedAndPrintedWithTheirOrigins) {
+  const std::string dir = fakes::make_temp_dir("contourd-layers");
+  const std::string shipped = std::string(CONTOURD_SOURCE_DIR) + "/config/contourd.yaml";
+  const std::string overlay = dir + "/site.yaml";
+  fakes::write_file(overlay, "robot:\n  host: 10.0.0.7\n");
+  {
+    DaemonProcess p(fakes::contourd_binary(),
+                    {"--check-config", shipped, "--overlay", overlay, "--set", "robot.port=2000"},
+                    dir);
+    EXPECT_EQ(p.wait(5s), 0) << p.stderr_text();
+    EXPECT_NE(p.stdout_text().find(shipped + " + " + overlay + " + --set robot.port=2000: valid"),
+              std::string::npos)
+        << p.stdout_text();
+  }
+  {
+    DaemonProcess p(fakes::contourd_binary(),
+                    {"--print-config", shipped, "--overlay", overlay, "--set", "robot.port=2000"},
+                    dir);
+    EXPECT_EQ(p.wait(5s), 0) << p.stderr_text();
+    const std::string out = p.stdout_text();
+    EXPECT_NE(out.find("  host: 10.0.0.7"), std::string::npos) << out;
+    EXPECT_NE(out.find("# " + overlay + ":2"), std::string::npos) << out;
+    EXPECT_NE(out.find("# --set robot.port=2000"), std::string::npos) << out;
+    EXPECT_NE(out.find("# " + shipped + ":"), std::string::npos) << out;
+  }
+  {
+    DaemonProcess p(fakes::contourd_binary(), {"--check-config", shipped, "--set", "robot.port=-5"},
+                    dir);
+    EXPECT_EQ(p.wait(5s), 2);
+    EXPECT_NE(p.stderr_text().find("--set robot.port=-5: robot.port: "), std::string::npos)
+        << p.stderr_text();
+  }
+  {
+    DaemonProcess p(fakes::contourd_binary(), {"--version", "--set", "robot.port=1"}, dir);
+    EXPECT_EQ(p.wait(5s), 1);
+    EXPECT_NE(p.stderr_text().find("--overlay and --set go with --config, --check-config or "
+                                   "--print-config"),
+              std::string::npos)
+        << p.stderr_text();
+  }
+  {
+    DaemonProcess p(fakes::contourd_binary(), {"--check-config", shipped, "--set"}, dir);
+    EXPECT_EQ(p.wait(5s), 1);
+    EXPECT_NE(p.stderr_text().find("--set needs a KEY=VALUE argument"), std::string::npos)
+        << p.stderr_text();
   }
 }
 

@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import websocket  # noqa: E402  (python3-websocket)
 
-from harness import processes, results, scenario as scenarios, yaml_text  # noqa: E402
+from harness import processes, results, scenario as scenarios  # noqa: E402
 
 HMI_AT = re.compile(r"HMI at (http://\S+)")
 LATCHED = re.compile(r"fault latched at cycle \d+: (\w+)")
@@ -203,16 +203,15 @@ def main():
         assert port is not None, "contour-cell did not start:\n" + processes.tail(cell_log)
         staller = LinkStaller(port)
         staller.start()
-        config_path = os.path.join(work, "contourd.yaml")
-        with open(config_path, "w") as f:
-            # A sync timeout that a busy machine (ctest -j2 runs the cell's experiments beside
-            # this test) does not reach; the injected stall below is twice as long.
-            text = scenarios.daemon_config(scenario, scenario["config"], staller.port, sysfs,
-                                           os.path.join(work, results.RUN_CSV), "realtime",
-                                           hmi=("127.0.0.1:0", token_file))
-            f.write(yaml_text.override(text, {"sync.timeout_s": f"{SYNC_TIMEOUT_S:g}"},
-                                       scenario["config"]))
-        daemon = processes.start([daemon_bin, "--config", config_path], daemon_log)
+        # A sync timeout that a busy machine (ctest -j2 runs the cell's experiments beside this
+        # test) does not reach; the injected stall below is twice as long.
+        daemon_args = scenarios.write_run_config(
+            daemon_bin, scenarios.daemon_sources(scenario), work,
+            scenarios.run_overlay(scenario, staller.port, sysfs,
+                                  os.path.join(work, results.RUN_CSV), "realtime",
+                                  hmi=("127.0.0.1:0", token_file),
+                                  extra={"sync.timeout_s": f"{SYNC_TIMEOUT_S:g}"}))
+        daemon = processes.start([daemon_bin] + daemon_args, daemon_log)
         m = processes.wait_for_line(daemon_log, HMI_AT, daemon, 30)
         assert m, "contourd did not serve its page:\n" + processes.tail(daemon_log)
         url = m.group(1)

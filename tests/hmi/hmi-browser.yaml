@@ -15,5 +15,4 @@ preset: paper
 speed_mm_s: 5
 duration_s: 180
 seed: 3
-config: ../../config/cell-contourd-paper.yaml
 planned_end: duration

@@ -201,13 +201,11 @@ def main():
         assert port is not None, "contour-cell did not start"
         injector = Injector(port, sysfs, random.Random(SEED))
         csv_path = os.path.join(work, results.RUN_CSV)
-        config = scenarios.daemon_config(scenario, scenario["config"], injector.port, sysfs,
-                                         csv_path)
-        config_path = os.path.join(work, "contourd.yaml")
-        with open(config_path, "w") as f:
-            f.write(config)
+        daemon_args = scenarios.write_run_config(
+            daemon_bin, scenarios.daemon_sources(scenario), work,
+            scenarios.run_overlay(scenario, injector.port, sysfs, csv_path))
         daemon_log = os.path.join(work, "contourd.log")
-        daemon = processes.start([daemon_bin, "--config", config_path], daemon_log)
+        daemon = processes.start([daemon_bin] + daemon_args, daemon_log)
         start = time.monotonic()
         last_reset = 0.0
         while injector.statuses < CYCLES:

@@ -1,11 +1,11 @@
-"""contourd against the virtual cell (contour-cell, issue 5) in real time: the cell is the robot
+"""contourd against the virtual cell (contour-cell) in real time: the cell is the robot
 (status frames are the sync) and writes the potentiometers' sysfs tree."""
 import os
 import re
 import signal
 import subprocess
 
-from harness import processes, yaml_text
+from harness import processes, scenario, yaml_text
 
 from . import daemon_rig
 from .daemon_rig import BenchError
@@ -25,35 +25,41 @@ def preset_interface(repo, preset):
     return yaml_text.scalar(open(path).read(), "robot.interface", path)
 
 
-def preset_overrides(repo, preset):
-    """The daemon settings a cell preset dictates: its cycle and sensing delay, from
-    src/cell/presets/<preset>.yaml. (The per-cycle limits are the RAPID module's; the shipped daemon
-    configurations stay inside them.)"""
-    period_s, delay_s = preset_timing(repo, preset)
-    return {"cycle.period_s": period_s, "cycle.sync_delay_s": delay_s}
+def daemon_sources(preset, sets=()):
+    """The daemon's configuration for the cell with this preset, as contourd's arguments: the
+    shipped file with the cell's and the preset's overlays (as tools/run-scenario runs it), and
+    `sets` ("KEY=VALUE") on top."""
+    args = scenario.daemon_sources({"preset": preset})
+    for s in sets:
+        args += ["--set", s]
+    return args
 
 
-def daemon_base(repo, preset):
-    """The daemon's configuration for the cell with this preset: config/cell-contourd-<preset>.yaml
-    where the cell has one (paper: the paper's law, prediction off), else
-    config/cell-contourd-paper.yaml with the preset's timing and limits."""
-    dedicated = os.path.join(repo, "config", f"cell-contourd-{preset}.yaml")
-    if os.path.exists(dedicated):
-        return dedicated, {}
-    return os.path.join(repo, "config", "cell-contourd-paper.yaml"), preset_overrides(repo, preset)
+def describe_sources(repo, args):
+    """The sources as one line for the report: "config/contourd.yaml + ... + --set k=v"."""
+    words, out = list(args), []
+    while words:
+        flag, value = words.pop(0), words.pop(0)
+        value = os.path.relpath(value, repo) if flag != "--set" else value
+        out.append(value if flag != "--set" else f"--set {value}")
+    return " + ".join(out)
 
 
-def daemon_config(repo, preset, overrides):
-    """The text of daemon_base() with `overrides` on top."""
-    path, base = daemon_base(repo, preset)
-    return yaml_text.override(open(path).read(), dict(base, **overrides), path)
+def daemon_config(build_dir, preset, overrides):
+    """The whole configuration for the cell with this preset and `overrides` (dotted key ->
+    value) on top, as the daemon merges it (contourd --print-config): one file to run with."""
+    sources = daemon_sources(preset, [f"{k}={v}" for k, v in overrides.items()])
+    return "\n".join(scenario.effective_config(os.path.join(build_dir, "bin", "contourd"),
+                                                sources))
 
 
 def still_scenario(repo, overrides):
-    """The static test's scenario (TCP still on a flat surface, stick never enabled): the cycle
-    runs the whole control law without tangential motion, for as long as needed."""
+    """The static test's scenario (TCP still on a flat surface, stick never enabled) without its
+    test signal: the cycle runs the whole control law without tangential motion, for as long as
+    needed."""
     path = os.path.join(repo, "tools", "scenarios", "step-dz.yaml")
-    return yaml_text.override(open(path).read(), overrides, path)
+    text = yaml_text.without_block(open(path).read(), "daemon_set")
+    return yaml_text.override(text, overrides, path)
 
 
 def _wait_for_port(log_path, cell, timeout_s):
@@ -89,13 +95,12 @@ def run(log, part, repo, build_dir, cell_bin, workdir, *, preset, cycles, name, 
             "realtime.priority": 80, "realtime.lock_memory": "true"}
         if egm:
             overrides["robot.egm.port"] = egm_port
-        return daemon_config(repo, preset, overrides)
+        return daemon_config(build_dir, preset, overrides)
 
     with open(cfg_path, "w") as f:  # the scenario names it; the port is known once the cell runs
         f.write(config_for(11020, os.path.join(workdir, "telemetry.csv")))
     with open(scenario_path, "w") as f:
-        f.write(still_scenario(repo, {"preset": preset, "duration_s": duration_s,
-                                      "config": cfg_path}))
+        f.write(still_scenario(repo, {"preset": preset, "duration_s": duration_s}))
     argv = processes.cell_argv(cell_bin, scenario_path, sysfs_dir=sysfs,
                                truth_path=os.path.join(workdir, "truth.csv"), clock="realtime",
                                options=["--preset", preset, "--preset-dir",
@@ -126,5 +131,5 @@ def run(log, part, repo, build_dir, cell_bin, workdir, *, preset, cycles, name, 
     m = re.search(r"(\d+) late steps", text)
     result["cell_late_steps"] = int(m.group(1)) if m else None
     result["cell_summary_line"] = next((l for l in text.splitlines() if " cycles, " in l), "")
-    result["daemon_config_base"] = os.path.relpath(daemon_base(repo, preset)[0], repo)
+    result["daemon_config_base"] = describe_sources(repo, daemon_sources(preset))
     return result

@@ -1,6 +1,6 @@
 """Part 5: the virtual cell's speed sweep over the paper's test object, through
-tools/run-scenario (issue 5's interface: `tools/run-scenario SCENARIO.yaml --out DIR` writing
-DIR/summary.json), and the wall time of a 30 s lockstep scenario."""
+tools/run-scenario (`tools/run-scenario SCENARIO.yaml --out DIR` writing DIR/summary.json), and
+the wall time of a 30 s lockstep scenario."""
 import math
 import os
 import re
@@ -11,12 +11,12 @@ from harness import results, scenario, yaml_text
 from . import cell_rig
 
 PRESETS = ("paper", "fast", "egm")
-# What the sweep runs: (name in the report, the cell's preset, the daemon's configuration, None
-# for the preset's own, cell_rig.daemon_base). The predictive mode (issue 14) beside the paper's
-# law, with each socket timing: the report pairs "X" with "X, prediction".
-SWEEPS = (("paper", "paper", None), ("fast", "fast", None), ("egm", "egm", None),
-          ("paper, prediction", "paper", "cell-contourd.yaml"),
-          ("fast, prediction", "fast", "cell-contourd-fast-predictive.yaml"))
+# What the sweep runs: (name in the report, the cell's preset, the daemon keys set on top of the
+# preset's configuration). The predictive mode beside the paper's law, with each socket timing:
+# the report pairs "X" with "X, prediction".
+PREDICTION = ("control.prediction.enabled=true",)
+SWEEPS = (("paper", "paper", ()), ("fast", "fast", ()), ("egm", "egm", ()),
+          ("paper, prediction", "paper", PREDICTION), ("fast, prediction", "fast", PREDICTION))
 WALL_TIME_SCENARIO_S = 30
 # Scenario time allowed per traverse, in multiples of length / set speed: the motion priority
 # can hold the mean speed at a third of the set speed or less.
@@ -42,8 +42,10 @@ def speeds(quick):
     return [100, 200] if quick else list(range(25, 401, 25))
 
 
-def _run_scenario(log, repo, build_dir, scenario_path, out_dir, timeout_s):
+def _run_scenario(log, repo, build_dir, scenario_path, out_dir, timeout_s, sets=()):
     argv = scenario.command(scenario_path, out_dir, build_dir, "lockstep")
+    for setting in sets:
+        argv += ["--set", setting]
     started = time.monotonic()
     r = log.run("speed_sweep", argv, timeout=timeout_s)
     wall_s = time.monotonic() - started
@@ -52,23 +54,13 @@ def _run_scenario(log, repo, build_dir, scenario_path, out_dir, timeout_s):
     return r, wall_s, summary
 
 
-def _config_base(repo, preset, config):
-    """The daemon's configuration file for a sweep, and the overrides the preset puts on it."""
-    if config is None:
-        return cell_rig.daemon_base(repo, preset)
-    return os.path.join(repo, "config", config), {}
+def _speed_sets(speed):
+    """The daemon keys of one speed of the sweep: the programmed speed, and the stick's full
+    deflection as fast (tools/run-scenario sets both from the scenario as well)."""
+    return (f"motion.v_max_mm_s={speed:g}", f"motion.programmed.speed_mm_s={speed:g}")
 
 
-def _daemon_config(repo, preset, config, speed):
-    base, overrides = _config_base(repo, preset, config)
-    text = open(base).read()
-    v_max = yaml_text.scalar(text, "motion.v_max_mm_s", base)
-    return yaml_text.override(text, dict(overrides, **{
-        "motion.mode": "programmed", "motion.v_max_mm_s": max(float(v_max), speed),
-        "motion.programmed.speed_mm_s": speed}), base)
-
-
-def _dynamic_scenario(repo, preset, speed, config_path):
+def _dynamic_scenario(repo, preset, speed):
     """The paper's object (tools/scenarios/dynamic-75-programmed.yaml) at this speed and preset,
     with time enough to traverse it."""
     path = os.path.join(repo, "tools", "scenarios", "dynamic-75-programmed.yaml")
@@ -77,30 +69,31 @@ def _dynamic_scenario(repo, preset, speed, config_path):
     duration_s = max(float(yaml_text.scalar(text, "duration_s", path)),
                      math.ceil(TIME_ALLOWANCE * length_mm / speed))
     return yaml_text.override(text, {"preset": preset, "speed_mm_s": speed,
-                                     "duration_s": duration_s, "config": config_path}, path)
+                                     "duration_s": duration_s}, path)
 
 
-def _prepare(log, build_dir, workdir, repo, name, preset, config, speed):
-    """Writes the run's files; returns (scenario path, the daemon's objection or None)."""
+def _prepare(log, build_dir, workdir, repo, name, preset, sets, speed):
+    """Writes the run's scenario; returns (its path, the daemon's objection to the speed or
+    None). The cell's scenario loader takes no speed beyond the hard cap: the daemon's own
+    check says why, as an engineer setting that speed would hear it."""
     d = os.path.join(workdir, f"{name.replace(', ', '-')}-{speed}")
     os.makedirs(d, exist_ok=True)
-    cfg = os.path.join(d, "contourd.yaml")
-    scenario = os.path.join(d, "scenario.yaml")
-    with open(cfg, "w") as f:
-        f.write(_daemon_config(repo, preset, config, speed))
-    with open(scenario, "w") as f:
-        f.write(_dynamic_scenario(repo, preset, speed, cfg))
-    check = log.run("speed_sweep", [os.path.join(build_dir, "bin", "contourd"), "--check-config",
-                                    cfg])
+    path = os.path.join(d, "scenario.yaml")
+    args = cell_rig.daemon_sources(preset, tuple(sets) + _speed_sets(speed))
+    check = log.run("speed_sweep", [os.path.join(build_dir, "bin", "contourd")] +
+                    ["--check-config" if a == "--config" else a for a in args])
     objection = check.stderr.strip().splitlines()[0] if check.returncode != 0 else None
-    return scenario, objection
+    if objection is None:
+        with open(path, "w") as f:
+            f.write(_dynamic_scenario(repo, preset, speed))
+    return path, objection
 
 
-def _one_speed(log, repo, build_dir, workdir, preset, speed, scenario):
+def _one_speed(log, repo, build_dir, workdir, preset, speed, scenario, sets=()):
     d = os.path.dirname(scenario)
     row = {"speed_mm_s": speed}
     r, wall_s, summary = _run_scenario(log, repo, build_dir, scenario, os.path.join(d, "out"),
-                                       900)
+                                       900, sets)
     if summary is None:
         row.update(result="failed", reason=f"run-scenario exit {r.returncode}, no summary.json: "
                    f"{(r.stderr or r.stdout).strip()[-300:]}")
@@ -122,14 +115,10 @@ def _one_speed(log, repo, build_dir, workdir, preset, speed, scenario):
 def _wall_time(log, repo, build_dir, workdir, preset):
     d = os.path.join(workdir, f"wall-{preset}")
     os.makedirs(d, exist_ok=True)
-    cfg = os.path.join(d, "contourd.yaml")
-    with open(cfg, "w") as f:
-        f.write(cell_rig.daemon_config(repo, preset, {}))
     scenario = os.path.join(d, "scenario.yaml")
     with open(scenario, "w") as f:
         f.write(cell_rig.still_scenario(repo, {"preset": preset,
-                                               "duration_s": WALL_TIME_SCENARIO_S,
-                                               "config": cfg}))
+                                               "duration_s": WALL_TIME_SCENARIO_S}))
     r, wall_s, summary = _run_scenario(log, repo, build_dir, scenario, os.path.join(d, "out"),
                                        900)
     if summary is None:
@@ -179,10 +168,10 @@ def measure(log, repo, build_dir, workdir, quick):
                 "planned": {"speeds_mm_s": speeds(quick), "presets": [n for n, _, _ in SWEEPS],
                             "criterion": CRITERION}}
     presets = {}
-    for name, preset, config in SWEEPS:
+    for name, preset, sets in SWEEPS:
         rows, failures = [], 0
         for speed in speeds(quick):
-            scenario, objection = _prepare(log, build_dir, workdir, repo, name, preset, config,
+            scenario, objection = _prepare(log, build_dir, workdir, repo, name, preset, sets,
                                            speed)
             if objection:
                 rows.append({"speed_mm_s": speed, "result": "not configurable",
@@ -191,15 +180,15 @@ def measure(log, repo, build_dir, workdir, quick):
                 rows.append({"speed_mm_s": speed, "result": "not run",
                              "reason": "the two speeds below were not kept"})
             else:
-                row = _one_speed(log, repo, build_dir, workdir, preset, speed, scenario)
+                row = _one_speed(log, repo, build_dir, workdir, preset, speed, scenario, sets)
                 failures = failures + 1 if row["result"] != "kept" else 0
                 rows.append(row)
         kept = [r["speed_mm_s"] for r in rows if r["result"] == "kept"]
         presets[name] = {"highest_kept_mm_s": max(kept) if kept else 0,
                          "kept_through_mm_s": kept_through(rows), "speeds": rows,
                          "preset": preset,
-                         "daemon_config_base": os.path.relpath(
-                             _config_base(repo, preset, config)[0], repo)}
+                         "daemon_config_base": cell_rig.describe_sources(
+                             repo, cell_rig.daemon_sources(preset, sets))}
     wall = [_wall_time(log, repo, build_dir, workdir, p) for p in PRESETS[: 1 if quick else 2]]
     out = {"status": "ok", "criterion": CRITERION, "presets": presets, "wall_time": wall}
     # A run that could not be judged (run-scenario itself failed) fails the part; a run that

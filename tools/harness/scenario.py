@@ -57,56 +57,106 @@ def test_signal(config_lines):
     return axis, frequency
 
 
-def daemon_config(scenario, base_path, port, sysfs_root, csv_path, clock=None, egm_port=None,
-                  hmi=None):
-    """The text of the daemon config for this run: the scenario's config with its choices. With
-    the lockstep clock the daemon reads its sensors as soon as the sync comes (cycle.sync_delay_s
-    0, when the config has the key): the cell holds each status frame back until its sensor files
-    hold the joints at lockstep.sensor_read_s of simulated time, so the sensing delay is already
-    the cell's, and a wall-clock sleep on top of it would only slow the run, not move the reading
-    in simulated time. hmi: (listen, token_file) for the operator's page, else it stays off."""
-    try:
-        with open(base_path, encoding="utf-8") as f:
-            lines = f.read().split("\n")
-    except OSError as e:
-        raise Failure(f"{scenario['scenario']}: config {base_path}: {e.strerror}", EXIT_BAD_INPUT)
+def daemon_sources(scenario, configs=(), sets=()):
+    """contourd's configuration for a scenario, as its own arguments (--config, then --overlay
+    and --set in the order they apply, the last one winning): the shipped config/contourd.yaml;
+    the cell's overlay and the preset's (src/cell/presets/cell.contourd.yaml and
+    PRESET.contourd.yaml); the scenario's `config` overlay and its `daemon_set`; then `configs`
+    (overlay files) and `sets` ("KEY=VALUE") of whoever runs it. The run's own overlay (ports,
+    paths, operator: run_overlay) comes after these."""
+    args = ["--config", paths.SHIPPED_CONFIG,
+            "--overlay", paths.cell_overlay("cell"),
+            "--overlay", paths.cell_overlay(scenario["preset"])]
+    if scenario.get("config"):
+        args += ["--overlay", scenario["config"]]
+    for key, value in scenario.get("daemon_set", []):
+        args += ["--set", f"{key}={value}"]
+    for path in configs:
+        args += ["--overlay", os.path.abspath(path)]
+    for setting in sets:
+        args += ["--set", setting]
+    return args
 
-    def put(path, value):
-        try:
-            yaml_text.set_value(lines, path, value, base_path, SET_NOTE)
-        except yaml_text.MissingKey:
-            raise Failure(f"{base_path}: has no key {path} to set for the scenario",
-                          EXIT_BAD_INPUT) from None
 
+def effective_config(daemon_bin, sources):
+    """The lines of the configuration `sources` make, as contourd merges them (--print-config); a
+    Failure with the daemon's messages when it cannot (an overlay missing, a setting that is no
+    KEY=VALUE)."""
+    argv = [daemon_bin] + ["--print-config" if a == "--config" else a for a in sources]
+    listed = subprocess.run(argv, capture_output=True, text=True)
+    if listed.returncode != 0:
+        raise Failure(f"the daemon cannot read the configuration for this run:\n"
+                      f"{listed.stderr.strip()}", EXIT_BAD_INPUT)
+    return listed.stdout.split("\n")
+
+
+def check_config(daemon_bin, args):
+    """contourd --check-config on these arguments; a Failure with its messages when refused."""
+    check = subprocess.run([daemon_bin] + ["--check-config" if a == "--config" else a
+                                           for a in args], capture_output=True, text=True)
+    if check.returncode != 0:
+        raise Failure(f"the daemon rejects the config for this run:\n{check.stderr}",
+                      EXIT_BAD_INPUT)
+
+
+def run_overlay(scenario, port, sysfs_root, csv_path, clock=None, egm_port=None, hmi=None,
+                extra=None):
+    """The text of the run's own overlay, the last layer of the daemon's configuration: where the
+    cell is (its port, its sysfs tree, the EGM port), where the telemetry and the lock go, and
+    the scenario's choices (mode, speed, the operator's script). With the lockstep clock the
+    daemon reads its sensors as soon as the sync comes (cycle.sync_delay_s 0): the cell holds
+    each status frame back until its sensor files hold the joints at lockstep.sensor_read_s of
+    simulated time, so the sensing delay is already the cell's, and a wall-clock sleep on top of
+    it would only slow the run, not move the reading in simulated time. hmi: (listen,
+    token_file) for the operator's page, else it stays off. extra: more dotted keys the caller
+    sets (they win)."""
     op = scenario["operator"]
     speed = scenario["speed_mm_s"]
-    put("sensors.sysfs_root", sysfs_root)
-    put("robot.host", "127.0.0.1")
-    put("robot.port", str(port))
-    if egm_port is not None and yaml_text.get_value(lines, "robot.egm.port") is not None:
-        put("robot.egm.port", str(egm_port))
-    put("telemetry.csv_path", csv_path)
-    # One daemon per cell, and each run is a cell of its own: its lock next to its telemetry.
-    put("service.lock_file", os.path.join(os.path.dirname(os.path.abspath(csv_path)),
-                                          "contourd.lock"))
-    put("motion.mode", scenario["mode"])
+    values = {
+        "sensors.sysfs_root": sysfs_root,
+        "robot.host": "127.0.0.1",
+        "robot.port": port,
+        "telemetry.csv_path": csv_path,
+        # One daemon per cell, and each run is a cell of its own: its lock next to its telemetry.
+        "service.lock_file": os.path.join(os.path.dirname(os.path.abspath(csv_path)),
+                                          "contourd.lock"),
+        "motion.mode": scenario["mode"],
+        "joystick.source": "script",
+    }
+    if egm_port is not None:
+        values["robot.egm.port"] = egm_port
     if speed > 0:
         # Programmed: the speed itself; joystick modes: the speed at full deflection.
-        put("motion.v_max_mm_s", f"{speed:g}")
-        put("motion.programmed.speed_mm_s", f"{speed:g}")
-    if clock == "lockstep" and yaml_text.get_value(lines, "cycle.sync_delay_s") is not None:
-        put("cycle.sync_delay_s", "0")
-    put("joystick.source", "script")
+        values["motion.v_max_mm_s"] = f"{speed:g}"
+        values["motion.programmed.speed_mm_s"] = f"{speed:g}"
+    if clock == "lockstep":
+        values["cycle.sync_delay_s"] = 0
     if hmi is not None:
-        put("hmi.listen", hmi[0])
-        put("hmi.token_file", hmi[1] or '""')
+        values["hmi.listen"] = hmi[0]
+        values["hmi.token_file"] = hmi[1] or '""'
     if op["type"] == "programmed":
-        put("motion.programmed.direction_deg", f"{op['direction_deg']:g}")
+        values["motion.programmed.direction_deg"] = f"{op['direction_deg']:g}"
         # The button is the operator's stop in programmed mode: never pressed.
-        put("joystick.script", "[[0, 0, 0, false]]")
+        values["joystick.script"] = "[[0, 0, 0, false]]"
     else:
-        put("joystick.script", yaml_text.flow_script(op["script"]))
-    return "\n".join(lines)
+        values["joystick.script"] = yaml_text.flow_script(op["script"])
+    values.update(extra or {})
+    return (f"# {SET_NOTE}: this run's own settings, the last layer of the daemon's "
+            "configuration\n" + yaml_text.overlay(values))
+
+
+def write_run_config(daemon_bin, sources, out, overlay_text):
+    """Writes the run's overlay (run.contourd.yaml) and, for the record, the configuration the
+    daemon runs with as it merges it, each value with its origin (contourd.yaml); checks it
+    (a Failure with the daemon's messages when it is refused). Returns contourd's arguments."""
+    overlay_path = os.path.join(out, "run.contourd.yaml")
+    with open(overlay_path, "w", encoding="utf-8") as f:
+        f.write(overlay_text)
+    args = sources + ["--overlay", overlay_path]
+    check_config(daemon_bin, args)
+    with open(os.path.join(out, "contourd.yaml"), "w", encoding="utf-8") as f:
+        f.write("\n".join(effective_config(daemon_bin, args)))
+    return args
 
 
 def command(scenario_path, out, build=None, clock=None, robot_program=None):
@@ -128,12 +178,13 @@ HMI_AT = re.compile(r"HMI at (http://\S+)")
 
 
 def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_s=0.0,
-        robot_program=None, hmi=None, on_hmi=None):
+        robot_program=None, hmi=None, on_hmi=None, configs=(), sets=()):
     """Runs one scenario and writes its files into `out`; returns the summary (as written to
     summary.json). A Failure says what went wrong, with the exit status for it. The robot runs
     `robot_program` (a RAPID module), else the scenario's robot_program, else the shipped one.
     hmi: (listen, token_file) turns the operator's page on; on_hmi(url) is called once the
-    daemon serves it."""
+    daemon serves it. configs (overlay files) and sets ("KEY=VALUE") go on top of the scenario's
+    daemon configuration (daemon_sources)."""
     out = os.path.abspath(out)
     os.makedirs(out, exist_ok=True)
     build = os.path.abspath(build)
@@ -144,8 +195,9 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
     with open(os.path.join(out, "scenario.json"), "w", encoding="utf-8") as f:
         f.write(described)
 
-    with open(scenario["config"], encoding="utf-8") as f:
-        config_lines = f.read().split("\n")
+    sources = daemon_sources(scenario, configs, sets)
+    check_config(daemon_bin, sources)  # before the cell starts: a refused key fails at once
+    config_lines = effective_config(daemon_bin, sources)
     test_axis, test_frequency = test_signal(config_lines)
     clock = choose_clock(config_lines, clock)
 
@@ -178,16 +230,9 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
                     raise Failure(f"contour-cell refused the run:\n{f.read().rstrip()}",
                                   EXIT_BAD_INPUT)
             raise Failure(f"contour-cell did not start:\n{processes.tail(cell_log)}")
-        config_path = os.path.join(out, "contourd.yaml")
-        with open(config_path, "w", encoding="utf-8") as f:
-            f.write(daemon_config(scenario, scenario["config"], port, sysfs, run_csv, clock,
-                                  egm_port, hmi))
-        check = subprocess.run([daemon_bin, "--check-config", config_path],
-                               capture_output=True, text=True)
-        if check.returncode != 0:
-            raise Failure(f"the daemon rejects the config for this run:\n{check.stderr}",
-                          EXIT_BAD_INPUT)
-        daemon = processes.start([daemon_bin, "--config", config_path], daemon_log)
+        daemon_args = write_run_config(daemon_bin, sources, out, run_overlay(
+            scenario, port, sysfs, run_csv, clock, egm_port, hmi))
+        daemon = processes.start([daemon_bin] + daemon_args, daemon_log)
         if hmi is not None:
             m = processes.wait_for_line(daemon_log, HMI_AT, daemon, 30)
             if m is None:

@@ -69,6 +69,46 @@ def override(text, values, source="<text>"):
     return "\n".join(lines) + "\n"
 
 
+def without_block(text, key):
+    """`text` without the top-level `key` and the lines indented under it."""
+    out, skipping = [], False
+    for line in text.splitlines():
+        m = KEY_LINE.match(line)
+        if m and not m.group("indent"):
+            skipping = m.group("key") == key
+        elif line and not line.startswith((" ", "#")):
+            skipping = False
+        if not skipping:
+            out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def overlay(values):
+    """Dotted keys and their values (YAML text, or numbers) as the block-style map an overlay file
+    holds: {"robot.port": 11020, "robot.host": "127.0.0.1"} -> "robot:\\n  port: 11020\\n  host: ..."."""
+    tree = {}
+    for path, value in values.items():
+        node = tree
+        *parents, key = path.split(".")
+        for p in parents:
+            node = node.setdefault(p, {})
+            if not isinstance(node, dict):
+                raise ValueError(f"{path}: {p} holds a value, not a map")
+        node[key] = value
+    lines = []
+
+    def emit(node, depth):
+        for key, value in node.items():
+            if isinstance(value, dict):
+                lines.append(f"{'  ' * depth}{key}:")
+                emit(value, depth + 1)
+            else:
+                lines.append(f"{'  ' * depth}{key}: {value}")
+
+    emit(tree, 0)
+    return "\n".join(lines) + "\n"
+
+
 def flow_script(script):
     """A joystick script [(t_s, jx, jy, enable), ...] as a one-line YAML flow sequence."""
     rows = ", ".join(

@@ -1,4 +1,4 @@
-# A 4 mm drop across the path (issue 12, A.9 and A.10): the plate lands on the lower level with
+# A 4 mm drop across the path: the plate lands on the lower level with
 # a contact force spike of a millisecond far above the motion supervision's limit, while the
 # shaft is mid-stroke. The robot feels only the shaft, so the traverse goes on to the far end.
 surface:
@@ -13,4 +13,3 @@ preset: paper
 speed_mm_s: 75
 duration_s: 40
 seed: 1
-config: ../../config/cell-contourd-paper.yaml

@@ -15,4 +15,3 @@ preset: egm
 speed_mm_s: 100
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd-egm.yaml

@@ -16,4 +16,3 @@ preset: fast
 speed_mm_s: 100
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd-fast.yaml

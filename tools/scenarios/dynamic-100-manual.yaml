@@ -17,4 +17,3 @@ preset: paper
 speed_mm_s: 100          # the speed at full deflection (contourd motion.v_max_mm_s)
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd-paper.yaml

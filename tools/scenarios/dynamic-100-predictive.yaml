@@ -1,5 +1,5 @@
 # The paper's dynamic test at 100 mm/s (dynamic-100-programmed.yaml) with the predictive mode
-# (config/cell-contourd.yaml, issue 14).
+# (daemon_set: control.prediction.enabled).
 surface:
   type: sine                 # the paper's test object: 500 x 70 mm, 20 mm peak-to-peak,
   length_mm: 500             # one wave along it (src/cell/README.md: why not two)
@@ -14,4 +14,5 @@ preset: paper
 speed_mm_s: 100
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd.yaml
+daemon_set:
+  control.prediction.enabled: true

@@ -1,6 +1,6 @@
 # The paper's object with the fast preset (20 ms cycle, dynamic-100-fast.yaml) at the speed cap,
 # 250 mm/s (safety.max_step_mm, the module's MAX_SPEED_MM_S), with the predictive mode
-# (config/cell-contourd-fast-predictive.yaml, issue 14).
+# (daemon_set: control.prediction.enabled).
 surface:
   type: sine                 # the paper's test object: 500 x 70 mm, 20 mm peak-to-peak,
   length_mm: 500             # one wave along it (src/cell/README.md: why not two)
@@ -15,4 +15,5 @@ preset: fast
 speed_mm_s: 250
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd-fast-predictive.yaml
+daemon_set:
+  control.prediction.enabled: true

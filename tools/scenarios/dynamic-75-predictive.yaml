@@ -1,5 +1,5 @@
 # The paper's dynamic test at 75 mm/s (dynamic-75-programmed.yaml) with the predictive mode
-# (config/cell-contourd.yaml, issue 14): the same object, timing and operator; the
+# (daemon_set: control.prediction.enabled): the same object, timing and operator; the
 # corrections aim at the surface fitted ahead, where each command will execute.
 surface:
   type: sine                 # the paper's test object: 500 x 70 mm, 20 mm peak-to-peak,
@@ -15,4 +15,5 @@ preset: paper
 speed_mm_s: 75
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd.yaml
+daemon_set:
+  control.prediction.enabled: true

@@ -15,5 +15,6 @@ preset: paper
 speed_mm_s: 4
 duration_s: 120
 seed: 5
-config: ../../config/cell-contourd.yaml
+daemon_set:
+  control.prediction.enabled: true
 planned_end: duration

@@ -1,4 +1,4 @@
-# Soak run (issue 6, tests/soak): the paper's object at a crawl with the fast timing (the RAPID
+# Soak run (tests/soak): the paper's object at a crawl with the fast timing (the RAPID
 # socket module at 20 ms), long enough for 20,000 cycles while faults are injected between daemon
 # and cell.
 surface:
@@ -15,5 +15,4 @@ preset: fast
 speed_mm_s: 1
 duration_s: 420
 seed: 7
-config: ../../config/cell-contourd-fast.yaml
 planned_end: duration         # a 420 s soak: it is not meant to reach the far end

@@ -1,8 +1,8 @@
-# Static step test of the extension dz (paper 5.1) with the predictive mode (issue 14): as
+# Static step test of the extension dz (paper 5.1) with the predictive mode: as
 # step-dz.yaml, the commands aimed at what the tool will read once they have executed (the
 # corrections in flight subtracted, the lag measured from the robot's path frames).
 # The cell needs nothing special: the square wave is the daemon's commissioning test signal
-# (test_signal in config/cell-step-dz-predictive.yaml).
+# (test_signal in daemon_set below).
 surface:
   type: grid                 # flat, 300 x 300 mm
   dx_mm: 300
@@ -17,4 +17,8 @@ preset: paper
 speed_mm_s: 0
 duration_s: 25               # two and a half periods of the square wave
 seed: 1
-config: ../../config/cell-step-dz-predictive.yaml
+daemon_set:
+  control.prediction.enabled: true
+  test_signal.axis: dz
+  test_signal.amplitude: 4.0
+  test_signal.frequency_hz: 0.1

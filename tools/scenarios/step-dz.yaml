@@ -2,7 +2,7 @@
 # while contourd's set point follows a 0.1 Hz square wave at 50 % amplitude
 # (4 mm, 50 % of the 8 mm stroke).
 # The cell needs nothing special: the square wave is the daemon's commissioning test signal
-# (test_signal in config/cell-step-dz.yaml).
+# (test_signal in daemon_set below).
 surface:
   type: grid                 # flat, 300 x 300 mm
   dx_mm: 300
@@ -17,4 +17,7 @@ preset: paper
 speed_mm_s: 0
 duration_s: 25               # two and a half periods of the square wave
 seed: 1
-config: ../../config/cell-step-dz.yaml
+daemon_set:
+  test_signal.axis: dz
+  test_signal.amplitude: 4.0
+  test_signal.frequency_hz: 0.1

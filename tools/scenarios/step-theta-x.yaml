@@ -2,7 +2,7 @@
 # while contourd's set point follows a 0.1 Hz square wave at 50 % amplitude
 # (6 deg, 50 % of the 12 deg range).
 # The cell needs nothing special: the square wave is the daemon's commissioning test signal
-# (test_signal in config/cell-step-theta-x.yaml).
+# (test_signal in daemon_set below).
 surface:
   type: grid                 # flat, 300 x 300 mm
   dx_mm: 300
@@ -17,4 +17,7 @@ preset: paper
 speed_mm_s: 0
 duration_s: 25               # two and a half periods of the square wave
 seed: 1
-config: ../../config/cell-step-theta-x.yaml
+daemon_set:
+  test_signal.axis: theta_x
+  test_signal.amplitude: 6.0
+  test_signal.frequency_hz: 0.1

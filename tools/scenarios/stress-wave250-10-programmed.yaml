@@ -18,4 +18,3 @@ preset: paper
 speed_mm_s: 10
 duration_s: 200
 seed: 1
-config: ../../config/cell-contourd-paper.yaml

@@ -1,5 +1,5 @@
 # The two-wave object (stress-wave250-75-programmed.yaml: the normal turns 0.36 deg per mm at the
-# crests) with the predictive mode (config/cell-contourd.yaml, issue 14): the blind
+# crests) with the predictive mode (daemon_set: control.prediction.enabled): the blind
 # horizon it learns from its own errors has to slow it well below the set speed.
 surface:
   type: sine                 # 500 x 70 mm, 20 mm peak-to-peak (the paper's object),
@@ -15,4 +15,5 @@ preset: paper
 speed_mm_s: 75
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd.yaml
+daemon_set:
+  control.prediction.enabled: true

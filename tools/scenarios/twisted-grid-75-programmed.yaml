@@ -17,4 +17,3 @@ preset: paper
 speed_mm_s: 75
 duration_s: 30
 seed: 1
-config: ../../config/cell-contourd-paper.yaml

@@ -14,4 +14,5 @@ preset: paper
 speed_mm_s: 0
 duration_s: 3
 seed: 1
-config: ../../../config/cell-contourd.yaml
+daemon_set:
+  control.prediction.enabled: true
