@@ -4,7 +4,7 @@ include(GoogleTest)
 function(contourd_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock Threads::Threads)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} contourd_test_main GTest::gmock Threads::Threads)
   target_compile_definitions(${name} PRIVATE
     CONTOURD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CONTOURD_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

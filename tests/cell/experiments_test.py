@@ -29,7 +29,7 @@ import unittest
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from harness import paths, results, scenario as scenarios, yaml_text  # noqa: E402
+from harness import failure_context, paths, results, scenario as scenarios, yaml_text  # noqa: E402
 from harness.errors import EXIT_INCOMPLETE  # noqa: E402
 from traverse_checks import assert_kept  # noqa: E402
 
@@ -208,4 +208,4 @@ class Determinism(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(argv=[sys.argv[0]], verbosity=2)
+    unittest.main(argv=[sys.argv[0]], testRunner=failure_context.runner(WORK, verbosity=2))

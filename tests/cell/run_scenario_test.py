@@ -18,19 +18,21 @@ import tempfile
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from harness import results, scenario as scenarios  # noqa: E402
+from harness import failure_context, results, scenario as scenarios  # noqa: E402
 
 source, cell, daemon = sys.argv[1:4]
 env = dict(os.environ, CONTOUR_CELL=cell, CONTOURD=daemon)
 failures = []
+runs = {"out": None}  # the run whose logs a failed check shows
 
 
 def check(ok, what):
     if not ok:
-        failures.append(what)
+        failures.append(what + "\n" + failure_context.context(runs["out"], 0))
 
 
 with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as work:
+    runs["out"] = out
     scenario = os.path.join(source, "tests/cell/data/runner-smoke.yaml")
     gains = os.path.join(work, "gains.yaml")
     with open(gains, "w", encoding="utf-8") as f:
@@ -86,6 +88,7 @@ with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as work
 
 # A key the daemon refuses: exit 2, the daemon's own message naming the setting.
 with tempfile.TemporaryDirectory() as out:
+    runs["out"] = out
     r = subprocess.run(scenarios.command(os.path.join(source, "tests/cell/data/runner-smoke.yaml"),
                                          out) + ["--set", "control.dz.P=-1"],
                        env=env, capture_output=True, text=True, timeout=120)
@@ -95,6 +98,7 @@ with tempfile.TemporaryDirectory() as out:
 
 # The same run, planned to reach the far end of the surface: it ends with its duration instead.
 with tempfile.TemporaryDirectory() as out:
+    runs["out"] = out
     with open(os.path.join(source, "tests/cell/data/runner-smoke.yaml"), encoding="utf-8") as f:
         text = f.read()
     planned = os.path.join(out, "far-end.yaml")
@@ -114,6 +118,7 @@ with tempfile.TemporaryDirectory() as out:
 
 # A copy of the robot's module with one syntax error in it.
 with tempfile.TemporaryDirectory() as out:
+    runs["out"] = out
     with open(os.path.join(source, "rapid/ContourServer.mod"), encoding="utf-8") as f:
         module = f.read()
     good, bad = "    IF NOT DecodeCommand() THEN", "    IF NOT DecodeCommand( THEN"

@@ -1,11 +1,16 @@
 #include "daemon_process.hpp"
 
+#include "failure_context.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -46,6 +51,11 @@ DaemonProcess::DaemonProcess(const std::string& binary, const std::vector<std::s
 }
 
 DaemonProcess::~DaemonProcess() {
+  // A failed test shows what the program said, however the test was written.
+  if (::testing::Test::HasFailure()) {
+    std::printf("[ context  ] %s (pid %d), last lines of its stderr:\n%s\n", err_path_.c_str(),
+                static_cast<int>(pid_), tail(stderr_text(), 30).c_str());
+  }
   if (!status_ && pid_ > 0) {
     ::kill(pid_, SIGKILL);
     int st = 0;

@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import websocket  # noqa: E402  (python3-websocket)
 
-from harness import processes, results, scenario as scenarios  # noqa: E402
+from harness import failure_context, processes, results, scenario as scenarios  # noqa: E402
 
 HMI_AT = re.compile(r"HMI at (http://\S+)")
 LATCHED = re.compile(r"fault latched at cycle \d+: (\w+)")
@@ -178,6 +178,11 @@ def main():
     screenshot = args.screenshot or os.path.join(out, "hmi.png")
 
     work = tempfile.mkdtemp(prefix="contourd-hmi-")
+    with failure_context.reported(work):
+        run_in(work, args, screenshot)
+
+
+def run_in(work, args, screenshot):
     scenario_path = os.path.join(args.source, "tests", "hmi", "hmi-browser.yaml")
     cell_bin = os.path.join(args.build, "bin", "contour-cell")
     daemon_bin = os.path.join(args.build, "bin", "contourd")

@@ -26,7 +26,8 @@ import time
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from harness import processes, protocol, results, scenario as scenarios  # noqa: E402
+from harness import failure_context, processes, protocol, results  # noqa: E402
+from harness import scenario as scenarios  # noqa: E402
 
 SOURCE, BUILD = sys.argv[1], sys.argv[2]
 CYCLES = int(sys.argv[3]) if len(sys.argv) > 3 else 20000
@@ -186,6 +187,11 @@ class Injector:
 
 def main():
     work = tempfile.mkdtemp(prefix="contourd-soak-")
+    with failure_context.reported(work):
+        soak(work)
+
+
+def soak(work):
     scenario_path = os.path.join(SOURCE, "tools", "scenarios", "soak-fast.yaml")
     cell_bin = os.path.join(BUILD, "bin", "contour-cell")
     daemon_bin = os.path.join(BUILD, "bin", "contourd")
