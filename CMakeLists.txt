@@ -64,7 +64,7 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod libgpiodcxx)
 
-# Rooms and the way their dependencies point: tools/layers.txt (README.md, "Layout").
+# Rooms and the way their dependencies point: tools/layers.txt (README.md, "The rooms").
 # contourd_room_headers(TARGET ROOM): TARGET publishes the headers of one room, include/contourd/ROOM,
 # through an include root of its own in the build tree (holding contourd/ROOM as a link), never
 # through include/ as a whole. A library sees another room's headers only by linking that room's

@@ -305,7 +305,7 @@ def _sweep(p):
             mean = row.get("mean_speed_mm_s")
             return (f"{s['highest_kept_mm_s']} mm/s (mean {mean} mm/s)" if mean is not None
                     else f"{s['highest_kept_mm_s']} mm/s")
-        text += "The predictive mode (issue 14) beside the paper's law, the same timing:\n\n"
+        text += "The predictive mode beside the paper's law, the same timing:\n\n"
         text += _table(("timing", "highest set speed kept, paper's law",
                         "highest set speed kept, prediction"),
                        [(off, top(off), top(on)) for off, on in pairs]) + "\n\n"
@@ -352,7 +352,7 @@ def _goal_rows(r):
 
 
 def _goals(r):
-    return ("## Goals of the fast path (issue 12)\n\n" +
+    return ("## Goals of the fast path\n\n" +
             _table(("measure", "goal", "this run", "met", "why not, as this run measured it"),
                    _goal_rows(r)))
 
@@ -434,7 +434,7 @@ def interface_rows(r):
 
 def _interfaces(r):
     rows = interface_rows(r)
-    head = "## The robot interfaces side by side (issue 13)\n\n"
+    head = "## The robot interfaces side by side\n\n"
     if not rows:
         return head + "Not measured: neither the speed sweep nor sync-to-command ran."
     return head + ("From this run's speed sweep (part 5) and sync-to-command (part 3):\n\n" +
@@ -442,7 +442,7 @@ def _interfaces(r):
 
 
 def render_summary(r):
-    """The headline figures as one table (for the README's Performance section)."""
+    """The headline figures as one table (for tools/bench.md, "This machine")."""
     text = summary_head(r) + "\n\n" + _table(("measure", "value"), summary_rows(r)) + "\n"
     rows = interface_rows(r)
     if rows:
@@ -450,7 +450,7 @@ def render_summary(r):
                  _table(["measure"] + [h for h, _, _ in INTERFACES],
                         [[m] + v for m, v in rows]) + "\n")
     if r.get("goals"):
-        text += ("\nGoals of the fast path (issue 12), judged on this run:\n\n" +
+        text += ("\nGoals of the fast path, judged on this run:\n\n" +
                  _table(("measure", "goal", "this run", "met", "why not, as this run measured it"),
                         _goal_rows(r)) + "\n")
     return text
