@@ -1,4 +1,4 @@
-# Installation of everything around the contourd binary (issue 16): the configuration, the systemd
+# Installation of everything around the contourd binary: the configuration, the systemd
 # unit, the udev rules, the sysusers.d and tmpfiles.d files and the RAPID modules; all in the
 # default component `contourd` (the one the .deb holds, config/packaging.cmake).
 #

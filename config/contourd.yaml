@@ -74,7 +74,7 @@ control:
     output_limit_deg: 2.0        # REQUIRED. deg per cycle; more than 0.
     anti_windup: conditional_integration  # default: conditional_integration
     tracking_time_s: 1.0         # s. default: 1
-  # The predictive mode (README, "Beyond the paper: the predictive mode"): the corrections come
+  # The predictive mode (src/control/README.md): the corrections come
   # from the surface fitted ahead of the tool, where this cycle's command will execute; the PIDs
   # above stay the fallback whenever that prediction cannot be trusted (its reason is the CSV's
   # `prediction` column). Needs robot.interface: socket.

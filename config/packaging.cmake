@@ -1,4 +1,4 @@
-# The Debian package (issue 16): `cpack --config BUILD/CPackConfig.cmake`, or tools/package, which
+# The Debian package: `cpack --config BUILD/CPackConfig.cmake`, or tools/package, which
 # leaves out/contourd_<version>_<arch>.deb. Only the component `contourd` goes in (the virtual
 # cell, component `cell`, would drag in MuJoCo); the package has its own prefix /usr whatever
 # CMAKE_INSTALL_PREFIX is, and the install-time rules of config/CMakeLists.txt (the unit's

@@ -8,9 +8,9 @@ if(CONTOURD_BUILD_BENCH)
     COMMAND control_cycle_bench --benchmark_min_time=0.01 --benchmark_format=json)
 endif()
 
-# tools/bench (issue 7): the control law run N times for callgrind's instruction count, a paced
-# robot stand-in for the daemon runs, and the quick benchmark run itself. The test asserts only
-# that the run completes and that report.json holds well-formed numbers, never a timing.
+# tools/bench (tools/bench.md): the control law run N times for callgrind's instruction count, a
+# paced robot stand-in for the daemon runs, and the quick benchmark run itself. The test asserts
+# only that the run completes and that report.json holds well-formed numbers, never a timing.
 if(CONTOURD_BUILD_BENCH)
   add_executable(control_cycle_count control_cycle_count.cpp)
   target_link_libraries(control_cycle_count PRIVATE contourd_control)

@@ -26,7 +26,7 @@ add_dependencies(cell_tests contour-cell)
 # The RAPID engine (src/cell/rapid).
 add_subdirectory(rapid)
 
-# The cell judges the daemon (issue 10): its poses follow ABB's RAPID manual on their own (and
+# The cell judges the daemon: its poses follow ABB's RAPID manual on their own (and
 # tools/check-layers keeps every other daemon room out of src/cell). Only this test sees both the
 # daemon's conventions and the cell's poses, and requires them to agree.
 contourd_test(cell_conventions_crosscheck_test
@@ -47,13 +47,13 @@ add_test(NAME cell.run_scenario
           ${CMAKE_SOURCE_DIR} $<TARGET_FILE:contour-cell> $<TARGET_FILE:contourd>)
 set_tests_properties(cell.run_scenario PROPERTIES TIMEOUT 180)
 
-# The paper's experiments (issue 5), asserted from the cell's ground truth.
+# The paper's experiments, asserted from the cell's ground truth.
 add_test(NAME cell.paper_experiments
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.py
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(cell.paper_experiments PROPERTIES TIMEOUT 600)
 
-# The predictive mode against the paper's law (issue 14), from the same ground truth.
+# The predictive mode against the paper's law (src/control/README.md), from the same ground truth.
 add_test(NAME cell.predictive_experiments
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/predictive_experiments_test.py
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})

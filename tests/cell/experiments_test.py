@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The paper's experiments, rerun in lockstep against the virtual cell, asserted from the
-ground truth of summary.json (issue 5):
+ground truth of summary.json (README.md, "The paper's experiments"):
 
 - static step tests per axis (paper 5.1): overshoot < 10 %, no secondary overshoot; the dz step
   again with EGM, rising faster;
@@ -8,7 +8,7 @@ ground truth of summary.json (issue 5):
   plate reaches the far end), contact, range and flatness kept at every physics step, no fault;
 - a 4 mm drop across the path at 75 mm/s: the landing does not stop the robot, the run completes;
 - the same at 75 and 100 mm/s without compensation (mode manual): the shaft reaches its end stop
-  within 20 cycles of the start of motion (the README's claim);
+  within 20 cycles of the start of motion (what README.md says of the `manual` rows);
 - the 100 mm/s test with the fast timing (the RAPID module at 20 ms): contact and range kept,
   and the motion priority holds the robot back far less than at the paper's 150 ms;
 - the same with EGM (rapid/ContourEGM.mod, 4 ms): kept, a shorter measured lag from command to

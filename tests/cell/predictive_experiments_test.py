@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The predictive mode against the paper's law, rerun in lockstep against the virtual
-cell and asserted from the ground truth of summary.json. What it holds today (the README's
-control section gives the figures and the goals it does not reach yet):
+cell and asserted from the ground truth of summary.json. What it holds today (src/control/README.md
+gives the figures and the goals it does not reach yet):
 
 - the paper's object at a set 75 mm/s: contact, range and flatness kept at every physics step,
   a mean speed of at least 60 mm/s (the paper's law: about a third of the set speed);
@@ -9,7 +9,7 @@ control section gives the figures and the goals it does not reach yet):
   law's;
 - the fast preset (20 ms) at the 250 mm/s cap: kept, a mean of at least 0.9 x the set speed;
 - the two-wave object at 75 mm/s, where the paper's law leaves the range at the crests: in
-  contact, in range at least 99 % of the physics steps (the issue's goal), and slowed well below
+  contact, in range at least 99 % of the physics steps (its goal), and slowed well below
   the set speed (the blind horizon, which remembers the sharpest curvature it has seen);
 - the prediction really runs: the telemetry says `ok` in most cycles of a traverse;
 - its lag is the robot's, measured from the RAPID module's path frames (protocol v1.1), and

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """tools/run-scenario end to end: the cell and contourd from this build tree run a short lockstep
-scenario; every output file is written, summary.json holds the keys the issue lists with values
-that fit the scenario, and the plots are PNG files. The same run planned to reach the far end
+scenario; every output file is written, summary.json holds the keys src/cell/README.md lists
+("Summary") with values that fit the scenario, and the plots are PNG files. The same run planned to reach the far end
 (it cannot: the tool stands still) writes everything, says `completed: false` and why, and exits
 3. The engineer's --config overlay and --set key reach the daemon on top of the scenario's
 configuration, and the merged contourd.yaml names where each came from; a key the daemon refuses

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The operator's page in a real browser (issue 15): Debian's chromium, headless, driven through
-the DevTools protocol, against contourd running with the virtual cell in real time. Asserts:
+"""The operator's page in a real browser (src/hmi/README.md): Debian's chromium, headless, driven
+through the DevTools protocol, against contourd running with the virtual cell in real time. Asserts:
 
 - the page shows `running`, and its plots move (the canvas changes, samples keep coming);
 - a fault injected between the daemon and the cell (the robot's status frames held back for

@@ -1,4 +1,4 @@
-# Installing and packaging (issue 16): `cmake --install` into staging roots, the systemd unit
+# Installing and packaging: `cmake --install` into staging roots, the systemd unit
 # (systemd-analyze verify / security), and the .deb (cpack + dpkg-deb). Label `package`:
 #   ctest -L package
 # Each works in temp dirs of its own; a missing tool skips the test (exit 77).

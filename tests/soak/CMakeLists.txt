@@ -1,4 +1,4 @@
-# The soak run (issue 6): 20,000 cycles at 4 ms against the virtual cell with seeded faults.
+# The soak run: 20,000 cycles at 4 ms against the virtual cell with seeded faults.
 if(NOT CONTOURD_BUILD_CELL)
   return()
 endif()

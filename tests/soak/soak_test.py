@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Soak (issue 6): 20,000 cycles of 20 ms (the fast preset: the RAPID socket module at its
+"""Soak: 20,000 cycles of 20 ms (the fast preset: the RAPID socket module at its
 shortest move time) in lockstep against the virtual cell, which runs rapid/ContourServer.mod, while a seeded
 fault injector between contourd and the cell garbles, duplicates, flags, delays and cuts the
 traffic and deletes sensor files; an "operator" clears latched faults with SIGUSR1. Asserts:

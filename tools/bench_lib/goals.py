@@ -1,4 +1,4 @@
-"""The fast-path goals (issue 12, Part B) judged on this run's figures: for each, what was
+"""The fast-path goals judged on this run's figures: for each, what was
 measured, whether the goal is met and, where it is not, the reason as this run measured it
 (another figure of the same run, never a typed explanation of a number)."""
 

@@ -158,7 +158,7 @@ def check(doc):
         statuses[part] = _status(doc, part)
         if statuses[part] == "ok":
             _part_ok(doc, part, statuses)
-    # Optional: reports before issue 15 have no page to load.
+    # Optional: reports from before the operator's page (2026-12-21) have no page to load.
     if "hmi_load" in doc:
         statuses["hmi_load"] = _status(doc, "hmi_load")
         if statuses["hmi_load"] == "ok":

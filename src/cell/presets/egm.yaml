@@ -4,9 +4,9 @@
 # at the module's LP_FILTER_HZ, on the path; the servo then follows with a pure delay, EGM's dead
 # time. The message rate is not the lag: users of EGM on IRC5 measured 70 to 80 ms from a reference
 # to the robot's motion, 40 to 50 ms after tuning (ros-industrial/abb_libegm issue 49), and a dead
-# time of about 50 ms under position and velocity references (abb_libegm issue 111). 50 ms here,
-# plus the 20 Hz filter's 8 ms time constant: about 58 ms from a reference to motion, inside that
-# range. src/cell/README.md. Every key is required.
+# time of about 50 ms under position and velocity references (ros-industrial/abb_libegm issue
+# 111). 50 ms here, plus the 20 Hz filter's 8 ms time constant: about 58 ms from a reference to
+# motion, inside that range. src/cell/README.md. Every key is required.
 
 robot:
   interface: egm               # socket | egm
