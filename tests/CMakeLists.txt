@@ -12,6 +12,6 @@ function(contourd_test name)
 endfunction()
 
 foreach(dir fakes util control safety config protocol io runtime hmi daemon rapid cell soak bench
-            harness fuzz layers package)
+            harness fuzz layers package docs)
   add_subdirectory(${dir})
 endforeach()
