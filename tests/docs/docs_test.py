@@ -167,7 +167,7 @@ def tracker_numbers_in(text):
 class TrackerNumbers(unittest.TestCase):
     def test_the_matcher(self):
         n = "1" + "4"  # not written whole, so that this file passes its own test
-        for text in (f"the predictive mode (issue {n})", f"Issue {n} Part B", f"issues 5 and {n}",
+        for text in (f"the predictive mode (issue {n})", f"Issue {n} Part B", f"issues {n[0]} and {n}",
                      f"issue #{n}", f"Deployment (#{n}): the package", f"see #{n}",
                      f"Beyond the paper (issue {n}, in progress)"):
             self.assertTrue(tracker_numbers_in(text), text)
