@@ -11,7 +11,7 @@ function(contourd_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
-foreach(dir fakes util control safety config protocol io runtime hmi daemon rapid cell soak bench
+foreach(dir fakes util control prediction safety config protocol io runtime hmi daemon rapid cell soak bench
             harness fuzz layers package)
   add_subdirectory(${dir})
 endforeach()

@@ -1,7 +1,5 @@
 #include "sections.hpp"
 
-#include "contourd/control/surface_fit.hpp"
-
 #include <boost/asio/ip/address.hpp>
 #include <cmath>
 #include <string>
@@ -175,7 +173,8 @@ Field read_prediction(MapReader& control, control::PredictionParams& p) {
                         value_text(window_min, p.window_min_mm) + " must not exceed " +
                             reference_text(Reference{p.window_mm, window}));
   }
-  m.integer("max_samples", p.max_samples, Need::optional, 1, control::SurfaceFit::capacity);
+  m.integer("max_samples", p.max_samples, Need::optional, 1,
+            control::PredictionParams::max_samples_limit);
   m.number("cubic_span_mm", p.cubic_span_mm, Need::optional, between(0.0, 1000.0, "mm"));
   const Field h_min =
       m.number("horizon_min_mm", p.horizon_min_mm, Need::optional, above_up_to(0.0, 1000.0, "mm"));

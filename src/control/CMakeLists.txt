@@ -5,11 +5,6 @@ add_library(contourd_control STATIC
   vector_integration.cpp
   control_law.cpp
   tool_pose.cpp
-  surface_fit.cpp
-  command_chain.cpp
-  lag_estimate.cpp
-  planner_track.cpp
-  tool_predictor.cpp
   blind_horizon.cpp)
 contourd_room_headers(contourd_control control)
 target_link_libraries(contourd_control PUBLIC contourd_vocabulary Eigen3::Eigen)

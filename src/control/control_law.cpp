@@ -107,7 +107,7 @@ ControlOutput ControlLaw::step(const ControlInput& in) {
                                           pid_theta_y_.terms().error, motion_.dz_max_mm,
                                           motion_.theta_x_max_deg, motion_.theta_y_max_deg)
                         : 0.0;
-    cmd.predicted = readings_finite && prediction_.enabled && in.prediction.ok();
+    cmd.predicted = readings_finite && prediction_.enabled && in.prediction.has_value();
     cmd.pid_dz = pid_dz_.terms();
     cmd.pid_theta_x = pid_theta_x_.terms();
     cmd.pid_theta_y = pid_theta_y_.terms();
@@ -117,7 +117,7 @@ ControlOutput ControlLaw::step(const ControlInput& in) {
   // Predictive: the plate as it will stand when this command executes.
   const Mat3 plate = !compensate ? Mat3::Identity()
                      : cmd.predicted
-                         ? plate_orientation(in.prediction.theta_x_deg, in.prediction.theta_y_deg)
+                         ? plate_orientation(in.prediction->theta_x_deg, in.prediction->theta_y_deg)
                          : plate_orientation(in.theta_x_deg, in.theta_y_deg);
   Vec3 v = tangential_velocity(in, plate);
   if (cmd.predicted) s = predictive_step(in, v.norm(), ddz, dtheta_x, dtheta_y);
@@ -141,7 +141,7 @@ ControlOutput ControlLaw::step(const ControlInput& in) {
 
 double ControlLaw::predictive_step(const ControlInput& in, double speed_mm_s, double& ddz,
                                    double& dtheta_x, double& dtheta_y) {
-  const ToolPrediction& p = in.prediction;
+  const PredictedReadings& p = *in.prediction;
   const PredictionParams& pp = prediction_;
   // The step's own change is corrected whole (it comes from the fit's shape, smooth); the error
   // the commands in flight leave (it moves with every new sample) by the gain: a filter on the

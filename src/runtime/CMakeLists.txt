@@ -10,6 +10,6 @@ add_library(contourd_runtime STATIC
   egm_target.cpp)
 contourd_room_headers(contourd_runtime runtime)
 target_link_libraries(contourd_runtime
-  PUBLIC contourd_config contourd_control contourd_safety contourd_io contourd_protocol
-         contourd_util Boost::boost Threads::Threads
+  PUBLIC contourd_config contourd_control contourd_prediction contourd_safety contourd_io
+         contourd_protocol contourd_util Boost::boost Threads::Threads
   PRIVATE spdlog::spdlog)

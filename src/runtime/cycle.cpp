@@ -252,7 +252,7 @@ void Cycle::compute(Trace& t) {
     t.prediction = predictor_.predict(last_step_tool_mm_);
     t.output = control_law_.step(control::ControlInput{t.joystick.jx, t.joystick.jy,
                                                        t.joystick.enable, r.dz_mm, r.theta_x_deg,
-                                                       r.theta_y_deg, t.prediction});
+                                                       r.theta_y_deg, t.prediction.readings()});
   }
   last_step_tool_mm_ = t.output.v_mm_s * (t.output.s * cfg_.cycle.period_s);
   t.t_compute = util::monotonic_now_ns();
@@ -288,8 +288,8 @@ void Cycle::send(Trace& t) {
     } else if (cfg_.prediction.enabled) {
       predictor_.command_sent(
           dev_.link.stats().last_sent_seq,
-          control::ChainStep{f.ddx_mm, f.ddy_mm, f.ddz_mm, f.dz_mm, f.dtheta_x_deg, f.dtheta_y_deg,
-                             (f.flags & protocol::flag_motion) != 0},
+          prediction::ChainStep{f.ddx_mm, f.ddy_mm, f.ddz_mm, f.dz_mm, f.dtheta_x_deg,
+                                f.dtheta_y_deg, (f.flags & protocol::flag_motion) != 0},
           run_seconds(t, t_send, delay_ns_));
     }
   }
@@ -346,7 +346,7 @@ void Cycle::record(const Trace& t) {
   rec.stop_requested = t.stop_requested;
   rec.link_connected = t.link_connected;
   rec.set_speed_mm_s = t.output.v_mm_s.norm();
-  rec.prediction = control::to_string(t.prediction);
+  rec.prediction = prediction::to_string(t.prediction);
   rec.pred_dz_mm = t.prediction.dz_mm;
   rec.pred_theta_x_deg = t.prediction.theta_x_deg;
   rec.pred_theta_y_deg = t.prediction.theta_y_deg;

@@ -193,15 +193,16 @@ PredictionParams predictive() {
 
 ControlInput predicted(ControlInput in, double dz, double tx, double ty, double dz_end,
                        double tx_end, double ty_end, double ahead_mm = 0.0) {
-  in.prediction.status = PredictionStatus::ok;
-  in.prediction.dz_mm = dz;
-  in.prediction.theta_x_deg = tx;
-  in.prediction.theta_y_deg = ty;
-  in.prediction.dz_end_mm = dz_end;
-  in.prediction.theta_x_end_deg = tx_end;
-  in.prediction.theta_y_end_deg = ty_end;
-  in.prediction.ahead_mm = ahead_mm;
-  in.prediction.lag_s = 0.75;  // the lag the predictor used
+  PredictedReadings p;
+  p.dz_mm = dz;
+  p.theta_x_deg = tx;
+  p.theta_y_deg = ty;
+  p.dz_end_mm = dz_end;
+  p.theta_x_end_deg = tx_end;
+  p.theta_y_end_deg = ty_end;
+  p.ahead_mm = ahead_mm;
+  p.lag_s = 0.75;  // the lag the predictor used
+  in.prediction = p;
   return in;
 }
 
@@ -209,8 +210,7 @@ TEST(ControlLaw, WithoutAnOkPredictionThePredictiveModeIsThePapersLaw) {
   ControlLaw paper(p_gains(0.3), motion(Mode::shared), period);
   ControlLaw law(p_gains(0.3), motion(Mode::shared), period, predictive());
   ControlInput in = stick(0.5, 0.2, true, 1.0, 2.0, -3.0);
-  in.prediction.status = PredictionStatus::fit_refused;
-  in.prediction.dz_mm = 9.0;  // ignored
+  in.prediction = std::nullopt;  // no ok prediction: the model gives the law no readings
   const ControlOutput a = paper.step(stick(0.5, 0.2, true, 1.0, 2.0, -3.0));
   const ControlOutput b = law.step(in);
   EXPECT_FALSE(b.predicted);

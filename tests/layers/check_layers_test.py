@@ -1,6 +1,7 @@
 """tools/check-layers on scratch trees: it passes a tree that follows its graph and names each
 kind of violation (a wrong-way include, a climbing include, a wrong-way link, a cycle, a folder
-that is no room, a stale README map) with the file and line."""
+that is no room, a room reaching one it must never reach, a stale README map) with the file and
+line."""
 import os
 import shutil
 import subprocess
@@ -102,6 +103,22 @@ class CheckLayers(unittest.TestCase):
         status, out = self.tree.check()
         self.assertEqual(status, 1)
         self.assertIn("src/misc: a folder that is no room", out)
+
+    def test_a_room_that_reaches_a_room_it_must_never_reach_fails_naming_the_way(self):
+        self.tree.write("tools/layers.txt", "util\nio util\nruntime io util\nhmi runtime !io\n")
+        self.tree.write("README.md", "# map\n" + self.tree.rendered_map())
+        status, out = self.tree.check()
+        self.assertEqual(status, 1)
+        self.assertIn("tools/layers.txt: room 'hmi' reaches 'io' (hmi -> runtime -> io), which it "
+                      "must never reach", out)
+
+    def test_a_room_kept_apart_from_another_passes_and_the_map_says_so(self):
+        self.tree.write("tools/layers.txt", LAYERS + "hmi io !runtime\n")
+        self.tree.write("README.md", "# map\n" + self.tree.rendered_map())
+        self.assertIn("hmi     ─► io (never runtime, not even through them)",
+                      self.tree.rendered_map())
+        status, out = self.tree.check()
+        self.assertEqual(status, 0, out)
 
     def test_a_stale_readme_map_fails(self):
         self.tree.write("tools/layers.txt", LAYERS + "daemon runtime\n")

@@ -1,5 +1,5 @@
 #pragma once
-// How far ahead of what the tool has touched the predictive law may aim (issue 14): its blind
+// How far ahead of what the tool has touched the predictive law may aim: its blind
 // horizon. A command executes speed x (lag + cycle) beyond the newest contact; the surface there
 // is extrapolated, and the extrapolation's error grows with that distance (about its square for
 // the normal, its cube for the height). How far is safe depends on the surface, so it is learned
@@ -26,7 +26,7 @@ namespace contourd::control {
 /// What one cycle of the predictive law knows for the horizon.
 struct HorizonInput {
   double error_ratio = 0.0;      ///< the largest measured |error| over its free level
-  double ahead_mm = 0.0;         ///< the distance ahead now (ToolPrediction::ahead_mm)
+  double ahead_mm = 0.0;         ///< the distance ahead now (PredictedReadings::ahead_mm)
   double turn_deg_per_mm = 0.0;  ///< the fitted curvature, at the newest contact and ahead
   double seen_deg_per_mm = 0.0;  ///< the fitted curvature at the newest contact
   double lag_s = 0.0;            ///< the robot's lag in use

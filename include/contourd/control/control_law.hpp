@@ -12,20 +12,24 @@
 // In the operator-driven modes (shared, traded, manual) tangential motion needs the enabling
 // (dead-man) button held. Pure computation: no I/O, no allocation.
 //
-// Predictive mode (control.prediction, issue 14): when the ToolPredictor's readings for the
-// moment this command executes are ok, the corrections are gain x their predicted errors (within
-// the PIDs' output limits), the joystick moves in the predicted plate's plane, and the motion
-// priority is the product of the paper's factor on what remains of the predicted errors (plus the
-// fit's own residuals) and the paper's factor on the measured errors with limits
-// measured_limit_scale times wider. Otherwise the paper's law, unchanged; the PIDs run on the
-// measured errors in both, so that falling back is bumpless.
+// Predictive mode (control.prediction): when the predictive model's readings for the moment
+// this command executes are given (PredictedReadings, from the prediction room's ToolPredictor),
+// the corrections are gain x their predicted errors (within the PIDs' output limits), the
+// joystick moves in the predicted plate's plane, and the motion priority is the product of the
+// paper's factor on what the output limits leave of the predicted errors, a factor on the
+// measured errors (1 up to measured_free_scale x the paper's limits, 0 at measured_stop_scale x
+// them) and the blind horizon's (blind_horizon.hpp: the predictive law's own state). Otherwise
+// the paper's law, unchanged; the PIDs run on the measured errors in both, so that falling back
+// is bumpless.
 #include <cstdint>
+#include <optional>
 
 #include "contourd/control/blind_horizon.hpp"
+#include "contourd/control/control_output.hpp"
 #include "contourd/control/conventions.hpp"
 #include "contourd/control/params.hpp"
 #include "contourd/control/pid.hpp"
-#include "contourd/control/tool_predictor.hpp"
+#include "contourd/control/predicted_readings.hpp"
 
 namespace contourd::control {
 
@@ -36,26 +40,9 @@ struct ControlInput {
   double dz_mm = 0.0;   ///< measured extension from mid stroke
   double theta_x_deg = 0.0;
   double theta_y_deg = 0.0;
-  /// The predictive mode's readings once this cycle's command executes (ToolPredictor); the
-  /// paper's law runs unless it is ok and prediction is enabled.
-  ToolPrediction prediction;
-};
-
-/// The cycle's output: the 6 values for the robot plus what telemetry shows.
-struct ControlOutput {
-  double ddx_mm = 0.0, ddy_mm = 0.0, ddz_mm = 0.0;  ///< w, tool frame
-  double dz_mm = 0.0;                               ///< measured extension: TCP redefinition
-  double dtheta_x_deg = 0.0, dtheta_y_deg = 0.0;    ///< RelTool \Rx then \Ry
-  double move_time_s = 0.0;                         ///< t, the \T of the move
-  Mode mode = Mode::shared;
-  Authority authority = Authority::operator_;
-  bool authority_changed = false;  ///< a hand-over happened this cycle
-  double s = 0.0;                  ///< motion priority used this cycle
-  double speed_mm_s = 0.0;         ///< commanded tangential speed, s * |v|
-  Vec3 v_mm_s = Vec3::Zero();      ///< v before the motion priority
-  Vec3 u_next = tool_axis();       ///< u' in the current tool frame
-  PidTerms pid_dz, pid_theta_x, pid_theta_y;
-  bool predicted = false;  ///< the corrections came from the prediction, not the PIDs
+  /// The predictive mode's readings once this cycle's command executes; the paper's law runs
+  /// without them, and unless prediction is enabled.
+  std::optional<PredictedReadings> prediction;
 };
 
 class ControlLaw {
@@ -79,7 +66,8 @@ class ControlLaw {
  private:
   Vec3 tangential_velocity(const ControlInput& in, const Mat3& plate) const;
   void update_authority(double s);
-  /// The predictive corrections and motion priority (in.prediction ok): writes the corrections.
+  /// The predictive corrections and motion priority (in.prediction given): writes the
+  /// corrections.
   double predictive_step(const ControlInput& in, double speed_mm_s, double& ddz, double& dtheta_x,
                          double& dtheta_y);
 

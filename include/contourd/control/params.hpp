@@ -2,6 +2,7 @@
 // Parameters of the control law: plain values, filled by the YAML loader (config/) and by tests.
 // Units are in the names; gains follow the paper's m = P*e + I*integral(e dt) + D*de/dt where
 // m is the correction *per cycle* (mm or deg) and e the error (mm or deg), t in seconds.
+#include <cstddef>
 #include <cstdint>
 
 #include "contourd/vocabulary/control_mode.hpp"
@@ -41,7 +42,8 @@ using vocabulary::to_string;
 /// Who decides tangential motion this cycle (traded control hands this over).
 enum class Authority : std::uint8_t { operator_, computer };
 
-/// The predictive mode (issue 14; tool_predictor.hpp and control_law.hpp explain the method).
+/// The predictive mode (prediction/tool_predictor.hpp and control/control_law.hpp explain the
+/// method).
 /// Where the predictive mode's lag comes from.
 enum class LagSource : std::uint8_t {
   robot,       ///< measured from the robot's path frames (protocol v1.1) plus servo_lag_s
@@ -49,6 +51,9 @@ enum class LagSource : std::uint8_t {
 };
 
 struct PredictionParams {
+  /// The most contacts the surface fit keeps (prediction::SurfaceFit::capacity): max_samples is
+  /// 1 to this.
+  static constexpr std::size_t max_samples_limit = 64;
   bool enabled = false;
   LagSource lag_source = LagSource::robot;
   double lag_s = 0.75;  ///< configured: from the robot taking a command to the readings showing it

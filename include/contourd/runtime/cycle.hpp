@@ -13,6 +13,7 @@
 #include "contourd/io/robot_link.hpp"
 #include "contourd/io/sync_source.hpp"
 #include "contourd/io/tool_sensors.hpp"
+#include "contourd/prediction/tool_predictor.hpp"
 #include "contourd/runtime/cycle_progress.hpp"
 #include "contourd/runtime/fault_monitor.hpp"
 #include "contourd/runtime/run_clock.hpp"
@@ -96,7 +97,7 @@ class Cycle {
     Decision decision;
     Setpoints setpoints;
     control::ControlOutput output;
-    control::ToolPrediction prediction;
+    prediction::ToolPrediction prediction;
     protocol::CommandFrame frame{};
     bool workspace_held = false;
     io::SendStatus sent = io::SendStatus::not_connected;
@@ -132,7 +133,7 @@ class Cycle {
   TelemetryChannel& telemetry_;
   CycleInputs& inputs_;
   control::ControlLaw control_law_;
-  control::ToolPredictor predictor_;
+  prediction::ToolPredictor predictor_;
   control::AxisGains gains_;
   StateMachine machine_;
   FaultMonitor faults_;

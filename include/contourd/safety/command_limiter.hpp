@@ -13,7 +13,7 @@
 // Allocation-free, no I/O: called from the cycle.
 #include <memory>
 
-#include "contourd/control/control_law.hpp"
+#include "contourd/control/control_output.hpp"
 #include "contourd/protocol/frames.hpp"
 #include "contourd/safety/command_limits.hpp"
 

@@ -1,12 +1,12 @@
-// control::CommandChain: the RAPID module's target chain (rapid/ContourServer.mod HandleCommand)
+// prediction::CommandChain: the RAPID module's target chain (rapid/ContourServer.mod HandleCommand)
 // on hand-computed steps, its anchoring to status frames, and the commanded path in time.
-#include "contourd/control/command_chain.hpp"
+#include "contourd/prediction/command_chain.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
 
 ChainStep motion(double ddx, double ddy, double ddz, double dz, double rx = 0, double ry = 0) {
@@ -242,4 +242,4 @@ TEST(CommandChain, LocatesATurnAboutTheMidPointByItsAngle) {
 }
 
 }  // namespace
-}  // namespace contourd::control
+}  // namespace contourd::prediction

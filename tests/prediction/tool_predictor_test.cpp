@@ -1,6 +1,6 @@
-// control::ToolPredictor on a robot whose execution the test writes down in closed form: the
+// prediction::ToolPredictor on a robot whose execution the test writes down in closed form: the
 // commands in flight (Smith-predictor style), a tilted plane ahead, the statuses that refuse.
-#include "contourd/control/tool_predictor.hpp"
+#include "contourd/prediction/tool_predictor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
 
 const Mat3 down = rot_x(deg_to_rad(180.0));  // tool z = base -z, tool x = base x
@@ -225,4 +225,4 @@ TEST(ToolPredictor, SaysLagUnmeasuredWithoutPathFrames) {
 }
 
 }  // namespace
-}  // namespace contourd::control
+}  // namespace contourd::prediction

@@ -1,8 +1,8 @@
-#include "contourd/control/planner_track.hpp"
+#include "contourd/prediction/planner_track.hpp"
 
 #include <cmath>
 
-namespace contourd::control {
+namespace contourd::prediction {
 
 void PlannerTrack::add(const ChainPose& pose, double t_s) {
   if (!std::isfinite(t_s) || (count_ > 0 && !(t_s > from_newest(0).t_s))) return;
@@ -40,4 +40,4 @@ bool PlannerTrack::at(double t_s, double ahead_s, ChainPose& out, double& turn_d
   return true;
 }
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

@@ -5,15 +5,23 @@
 
 #include "allocation_counter.hpp"
 #include "contourd/control/control_law.hpp"
-#include "contourd/control/surface_fit.hpp"
-#include "contourd/control/tool_predictor.hpp"
+#include "contourd/prediction/surface_fit.hpp"
+#include "contourd/prediction/tool_predictor.hpp"
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
 
 using fakes::heap::allocations;
 using fakes::heap::counting;
 using fakes::heap::frees;
+
+using control::AxisGains;
+using control::ControlInput;
+using control::ControlLaw;
+using control::ControlOutput;
+using control::Mode;
+using control::MotionParams;
+using control::PidParams;
 
 TEST(SurfaceFitAlloc, CountingWorks) {
   counting = true;
@@ -69,7 +77,7 @@ TEST(ToolPredictorAlloc, NoHeapCallInAThousandCyclesOfThePredictiveLaw) {
     predictor.chain().at(t - 0.3, executed);
     const double dz = executed.mid_mm.z();
     predictor.observe(dz, 0.0, 0.0, t);
-    ControlInput in{0.0, 0.0, false, dz, 0.0, 0.0, predictor.predict(Vec3(5, 0, 0))};
+    ControlInput in{0.0, 0.0, false, dz, 0.0, 0.0, predictor.predict(Vec3(5, 0, 0)).readings()};
     const ControlOutput out = law.step(in);
     predicted += out.predicted ? 1 : 0;
     const auto seq = static_cast<std::uint32_t>(k);
@@ -91,4 +99,4 @@ TEST(ToolPredictorAlloc, NoHeapCallInAThousandCyclesOfThePredictiveLaw) {
 }
 
 }  // namespace
-}  // namespace contourd::control
+}  // namespace contourd::prediction

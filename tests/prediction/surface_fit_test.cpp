@@ -1,7 +1,7 @@
-// control::SurfaceFit on surfaces whose heights and normals are known in closed form: a tilted
+// prediction::SurfaceFit on surfaces whose heights and normals are known in closed form: a tilted
 // plane, a parabola, a plane tilted across the travel, a surface that changes under the ring;
 // and each reason a prediction is refused.
-#include "contourd/control/surface_fit.hpp"
+#include "contourd/prediction/surface_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <functional>
 #include <limits>
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
 
 /// A profile along base x, heights along base z: h(x) and its slope.
@@ -259,4 +259,4 @@ TEST(SurfaceFit, RefusesWhatItCannotSee) {
 }
 
 }  // namespace
-}  // namespace contourd::control
+}  // namespace contourd::prediction

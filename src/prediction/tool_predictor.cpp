@@ -1,11 +1,14 @@
-#include "contourd/control/tool_predictor.hpp"
+#include "contourd/prediction/tool_predictor.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
+
+static_assert(SurfaceFit::capacity == PredictionParams::max_samples_limit,
+              "control.prediction.max_samples is validated against the fit's ring");
 
 /// The tool axis this far from the predicted normal (cos 60 deg) makes the predicted extension
 /// meaningless: the tool is not standing on the surface.
@@ -228,4 +231,4 @@ ToolPrediction ToolPredictor::predict(const Vec3& step_tool_mm) const {
   return out;
 }
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

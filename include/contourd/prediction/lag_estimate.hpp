@@ -1,5 +1,5 @@
 #pragma once
-// The robot's lag measured from its own reports (issue 14, protocol v1.1): each path frame says
+// The robot's lag measured from its own reports (protocol v1.1): each path frame says
 // where the robot's path planner is; CommandChain::locate finds when the commanded path was there;
 // the difference is one measurement of how far the planner runs behind the commands it took. The
 // estimate is the median of the newest five, so that a stray one (a corner cut by the fly-by zone,
@@ -9,7 +9,7 @@
 #include <array>
 #include <cstddef>
 
-namespace contourd::control {
+namespace contourd::prediction {
 
 class LagEstimate {
  public:
@@ -31,4 +31,4 @@ class LagEstimate {
   std::size_t count_ = 0;  ///< up to `window`
 };
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

@@ -1,11 +1,11 @@
-#include "contourd/control/surface_fit.hpp"
+#include "contourd/prediction/surface_fit.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
 
 /// Normals this close to the travel direction give no slope (a wall, not a surface).
@@ -174,4 +174,4 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
   return out;
 }
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

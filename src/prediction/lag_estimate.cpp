@@ -1,9 +1,9 @@
-#include "contourd/control/lag_estimate.hpp"
+#include "contourd/prediction/lag_estimate.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace contourd::control {
+namespace contourd::prediction {
 
 bool LagEstimate::add(double lag_s) {
   if (!std::isfinite(lag_s) || lag_s < 0.0 || lag_s > max_lag_s) return false;
@@ -26,4 +26,4 @@ double LagEstimate::lag_s() const {
   return 0.5 * (lower + upper);
 }
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

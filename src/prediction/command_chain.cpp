@@ -1,10 +1,10 @@
-#include "contourd/control/command_chain.hpp"
+#include "contourd/prediction/command_chain.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-namespace contourd::control {
+namespace contourd::prediction {
 
 ChainPose apply_step(const ChainPose& from, const ChainStep& step) {
   if (!step.motion) return from;
@@ -169,4 +169,4 @@ bool CommandChain::at_start(const ChainPose& pose, double min_step_mm, double ne
   return false;
 }
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

@@ -1,5 +1,5 @@
 #pragma once
-// Where the robot really was when a reading was taken (issue 14, protocol v1.1): the path frames
+// Where the robot really was when a reading was taken (protocol v1.1): the path frames
 // say where its path planner stood at each status; the servos follow the planner a time constant
 // behind (servo_lag_s), so the tool stood at the planner's pose of servo_lag_s before the reading.
 // That pose is interpolated between the newest path frames (position linearly, orientation by
@@ -9,9 +9,9 @@
 #include <array>
 #include <cstddef>
 
-#include "contourd/control/command_chain.hpp"
+#include "contourd/prediction/command_chain.hpp"
 
-namespace contourd::control {
+namespace contourd::prediction {
 
 class PlannerTrack {
  public:
@@ -42,4 +42,4 @@ class PlannerTrack {
   std::size_t count_ = 0;  ///< up to capacity
 };
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

@@ -1,11 +1,11 @@
-// control::LagEstimate: the median of the newest measurements of the robot's lag.
-#include "contourd/control/lag_estimate.hpp"
+// prediction::LagEstimate: the median of the newest measurements of the robot's lag.
+#include "contourd/prediction/lag_estimate.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
 
 TEST(LagEstimate, IsTheMedianOfTheNewestFive) {
@@ -48,4 +48,4 @@ TEST(LagEstimate, RefusesNegativeTooLongAndNonFiniteLags) {
 }
 
 }  // namespace
-}  // namespace contourd::control
+}  // namespace contourd::prediction

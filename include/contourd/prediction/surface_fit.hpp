@@ -1,5 +1,5 @@
 #pragma once
-// The surface ahead of the tool (issue 14: the predictive law's feed-forward). The contact points
+// The surface ahead of the tool (the predictive law's feed-forward). The contact points
 // and surface normals the tool has measured, in the robot base frame, are kept in a ring of the
 // newest `capacity` samples and fitted along the direction of travel:
 //
@@ -21,9 +21,10 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "contourd/control/conventions.hpp"
+#include "contourd/prediction/geometry.hpp"
+#include "contourd/prediction/surface_fit_status.hpp"
 
-namespace contourd::control {
+namespace contourd::prediction {
 
 /// One measurement: where the plate touches the surface and the surface's normal there (unit,
 /// out of the surface, towards the tool), both in the base frame.
@@ -48,18 +49,6 @@ struct SurfaceFitLimits {
   double window_mm = 0.0;
   std::size_t max_samples = 0;  ///< fit at most this many of the newest samples (0: all)
 };
-
-enum class SurfaceFitStatus : std::uint8_t {
-  ok,
-  too_few_samples,
-  too_short,             ///< the samples span less than min_span_mm along the travel
-  no_travel,             ///< travel and up are not two orthogonal unit directions
-  poor_heights,          ///< RMS height residual above its limit
-  inconsistent_normals,  ///< the normals disagree with the fitted slopes
-  too_far_ahead,         ///< beyond max_extrapolation spans of the newest sample
-};
-
-const char* to_string(SurfaceFitStatus s);
 
 struct SurfacePrediction {
   SurfaceFitStatus status = SurfaceFitStatus::too_few_samples;
@@ -109,4 +98,4 @@ class SurfaceFit {
   std::size_t count_ = 0;
 };
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

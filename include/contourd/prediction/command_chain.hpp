@@ -1,5 +1,5 @@
 #pragma once
-// The robot's commanded path as the daemon knows it (issue 14): the chain of targets the RAPID
+// The robot's commanded path as the daemon knows it: the chain of targets the RAPID
 // module builds from our commands, anchored to the targets its status frames report, with the
 // time each command was sent. The module (rapid/ContourServer.mod, HandleCommand) applies a MOTION
 // step to its last commanded target with the TCP redefined at L_mid + dz:
@@ -18,9 +18,9 @@
 #include <cstdint>
 #include <limits>
 
-#include "contourd/control/conventions.hpp"
+#include "contourd/prediction/geometry.hpp"
 
-namespace contourd::control {
+namespace contourd::prediction {
 
 /// A commanded target: the tool's mid-stroke point and orientation (columns: the tool's axes),
 /// both in the robot base frame.
@@ -94,7 +94,7 @@ class CommandChain {
   /// what a status frame's TCP of that seq is measured with.
   double tool_dz_after(std::uint32_t seq) const;
   /// The time at which the commanded path passes nearest to `pose` (a pose the robot's path
-  /// planner reports, issue 14; distances as pose_offset_mm): the nearest point on the straight
+  /// planner reports; distances as pose_offset_mm): the nearest point on the straight
   /// pieces between consecutive targets at least `min_step_mm` apart, up to time `t_max_s`, if it
   /// lies within `max_miss_mm`. Not found where it would be ambiguous: at the end of a piece after
   /// which the path stands still (the robot may be waiting there), or at the start of one before
@@ -134,4 +134,4 @@ class CommandChain {
   double start_tool_dz_mm_ = 0.0;
 };
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

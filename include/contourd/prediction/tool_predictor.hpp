@@ -1,5 +1,5 @@
 #pragma once
-// The predictive mode's model (issue 14): what the tool will read once the command computed now
+// The predictive mode's model: what the tool will read once the command computed now
 // has been executed, some lag from now.
 //
 //   1. The commanded path (CommandChain): every command sent, anchored to the targets the robot's
@@ -38,48 +38,17 @@
 #include <cstdint>
 #include <limits>
 
-#include "contourd/control/command_chain.hpp"
-#include "contourd/control/lag_estimate.hpp"
 #include "contourd/control/params.hpp"
-#include "contourd/control/planner_track.hpp"
-#include "contourd/control/surface_fit.hpp"
+#include "contourd/prediction/command_chain.hpp"
+#include "contourd/prediction/lag_estimate.hpp"
+#include "contourd/prediction/planner_track.hpp"
+#include "contourd/prediction/surface_fit.hpp"
+#include "contourd/prediction/tool_prediction.hpp"
 
-namespace contourd::control {
+namespace contourd::prediction {
 
-enum class PredictionStatus : std::uint8_t {
-  off,              ///< prediction disabled
-  no_robot_target,  ///< no status frame since the last reset: the commanded path is unknown
-  lag_unmeasured,   ///< lag_source robot: no path frame located on the path yet
-  history_short,    ///< the commanded path does not yet reach back one lag
-  fit_refused,      ///< SurfaceFit refused (its status says why)
-  tool_off_normal,  ///< the tool axis more than 60 deg from the predicted normal
-  ok,
-};
-
-struct ToolPrediction {
-  PredictionStatus status = PredictionStatus::off;
-  SurfaceFitStatus fit = SurfaceFitStatus::too_few_samples;
-  /// The readings predicted once this cycle's command has executed, its corrections not applied.
-  double dz_mm = 0.0;
-  double theta_x_deg = 0.0;
-  double theta_y_deg = 0.0;
-  /// The same at the end of the commanded path, before this cycle's tangential step: the error
-  /// the commands in flight leave (the rest, above, is what this cycle's step adds to it).
-  double dz_end_mm = 0.0;
-  double theta_x_end_deg = 0.0;
-  double theta_y_end_deg = 0.0;
-  double lag_s = 0.0;            ///< the lag in use (measured or configured)
-  double ahead_mm = 0.0;         ///< from the newest contact to the predicted point
-  double rms_residual_mm = 0.0;  ///< the fit's quality (SurfacePrediction)
-  double rms_normal_error_deg = 0.0;
-  double span_mm = 0.0;                ///< how much of the path the fit has seen
-  double curvature_per_mm = 0.0;       ///< the fitted profile's, newest contact and ahead
-  double curvature_seen_per_mm = 0.0;  ///< ... at the newest contact
-  bool ok() const { return status == PredictionStatus::ok; }
-};
-
-/// "ok", "off", ..., or the fit's reason when it refused ("too_few_samples", ...).
-const char* to_string(const ToolPrediction& p);
+using control::LagSource;
+using control::PredictionParams;
 
 class ToolPredictor {
  public:
@@ -129,4 +98,4 @@ class ToolPredictor {
   SurfaceSample newest_;
 };
 
-}  // namespace contourd::control
+}  // namespace contourd::prediction

@@ -1,11 +1,11 @@
-// control::PlannerTrack: the robot's path planner between its path frames; hand-computed poses.
-#include "contourd/control/planner_track.hpp"
+// prediction::PlannerTrack: the robot's path planner between its path frames; hand-computed poses.
+#include "contourd/prediction/planner_track.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-namespace contourd::control {
+namespace contourd::prediction {
 namespace {
 
 ChainPose pose(double x_mm, double turn_deg) {
@@ -75,4 +75,4 @@ TEST(PlannerTrack, OneFrameIsItsOwnPoseOnly) {
 }
 
 }  // namespace
-}  // namespace contourd::control
+}  // namespace contourd::prediction
