@@ -1,5 +1,7 @@
 add_library(contourd_runtime STATIC
   cycle.cpp
+  predictive_mode.cpp
+  model_prediction.cpp
   fault_monitor.cpp
   run_clock.cpp
   test_signal.cpp

@@ -23,7 +23,7 @@ Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& 
       telemetry_(telemetry),
       inputs_(inputs),
       control_law_(cfg.control, cfg.motion, cfg.cycle.period_s, cfg.prediction),
-      predictor_(cfg.prediction),
+      prediction_(make_predictive_mode(cfg)),
       gains_(cfg.control),
       machine_(dry_run),
       faults_(cfg, devices.link),
@@ -32,8 +32,7 @@ Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& 
       test_signal_(cfg.test_signal),
       period_ns_(util::seconds_to_ns(cfg.cycle.period_s)),
       delay_ns_(util::seconds_to_ns(cfg.cycle.sync_delay_s)),
-      timeout_ns_(util::seconds_to_ns(cfg.sync.timeout_s)),
-      robot_clock_(cfg.sync.source == config::SyncSource::robot) {
+      timeout_ns_(util::seconds_to_ns(cfg.sync.timeout_s)) {
   inputs_.settings.write(ReloadableSettings{cfg.control, cfg.motion});
   inputs_.settings.read();  // consume the initial value: only later writes are "fresh"
 }
@@ -101,30 +100,8 @@ void Cycle::observe_robot(Trace& t) {
   log_link_changes();
   t.link_connected = dev_.link.state() == io::LinkState::connected;
   t.run_time = run_clock_.at_sync(t.t_sync, dev_.link);
-  observe_status(t);
+  prediction_->observe_status(dev_.link, t.run_time, t.t_sync);
   dev_.joystick.begin_cycle(t.run_time);  // a scripted stick plays this time meanwhile
-}
-
-// The predictor's view of the robot: each new status frame's target anchors the commanded path.
-void Cycle::observe_status(const Trace& t) {
-  if (!cfg_.prediction.enabled) return;  // the paper's law: nothing to follow
-  const io::LinkStats& ls = dev_.link.stats();
-  if (ls.status_frames == status_frames_seen_) return;
-  status_frames_seen_ = ls.status_frames;
-  const io::StatusEvent& st = dev_.link.latest_status();
-  // A watchdog stop re-anchors the module's path where the robot stands (CRobT): start over.
-  if ((st.frame.flags & protocol::status_watchdog) != 0) predictor_.reset();
-  const double t_s = run_seconds(t, st.t_ns, 0);
-  predictor_.robot_target(
-      st.frame.seq, control::Vec3(st.frame.x_mm, st.frame.y_mm, st.frame.z_mm),
-      control::from_euler_zyx_deg(st.frame.ez_deg, st.frame.ey_deg, st.frame.ex_deg), t_s);
-  // Protocol v1.1: where the planner was as the status went out (read just before it was sent,
-  // so the status's arrival times it too): one measurement of the robot's lag.
-  if (st.has_path) {
-    predictor_.robot_path(
-        st.path.seq, control::Vec3(st.path.x_mm, st.path.y_mm, st.path.z_mm),
-        control::from_euler_zyx_deg(st.path.ez_deg, st.path.ey_deg, st.path.ex_deg), t_s);
-  }
 }
 
 void Cycle::log_link_changes() {
@@ -139,7 +116,7 @@ void Cycle::log_link_changes() {
   if (now == io::LinkState::connected) {
     faults_.robot_connected(util::monotonic_now_ns());
     limiter_.robot_connected();
-    predictor_.reset();  // the robot starts each connection from where it stands
+    prediction_->restart();  // the robot starts each connection from where it stands
     telemetry_.log(LogLevel::info, "robot connected (connection %llu)", number(ls.connects));
   } else if (link_state_seen_ == io::LinkState::connected) {
     telemetry_.log(LogLevel::warn, "robot disconnected: %s", dev_.link.last_error());
@@ -180,10 +157,7 @@ void Cycle::read_inputs(Trace& t) {
   t.joystick = dev_.joystick.read(t.t_sync + period_ns_);
   t.sensors = dev_.sensors.read();
   t.t_read = util::monotonic_now_ns();
-  if (cfg_.prediction.enabled && t.sensors.fault == io::SensorFault::none) {
-    const io::ToolReading& r = t.sensors.reading;
-    predictor_.observe(r.dz_mm, r.theta_x_deg, r.theta_y_deg, run_seconds(t, t.t_read, delay_ns_));
-  }
+  prediction_->observe_reading(t.sensors, t.t_read);
   const double deadzone = control_law_.motion().joystick_deadzone;
   t.neutral = control::apply_deadzone(t.joystick.jx, deadzone) == 0.0 &&
               control::apply_deadzone(t.joystick.jy, deadzone) == 0.0;
@@ -228,7 +202,7 @@ void Cycle::decide(Trace& t) {
   t.decision = machine_.step(obs);
   if (t.decision.reset_controllers) {
     control_law_.reset();
-    // Not the predictor: it follows the robot's path and the surface, which only a STOP, a
+    // Not the predictive mode: it follows the robot's path and the surface, which only a STOP, a
     // watchdog stop or a new connection start over (each resets it where it is seen).
     test_signal_.restart(t.run_time);
   }
@@ -248,13 +222,12 @@ void Cycle::compute(Trace& t) {
   t.output.mode = mode();
   if (t.decision.state == State::running && reading_ok) {
     const io::ToolReading& r = t.sensors.reading;
-    // This cycle's tangential step is about the last one's (it scales with s, computed below).
-    t.prediction = predictor_.predict(last_step_tool_mm_);
+    t.prediction = prediction_->predict();
     t.output = control_law_.step(control::ControlInput{t.joystick.jx, t.joystick.jy,
                                                        t.joystick.enable, r.dz_mm, r.theta_x_deg,
                                                        r.theta_y_deg, t.prediction.readings()});
   }
-  last_step_tool_mm_ = t.output.v_mm_s * (t.output.s * cfg_.cycle.period_s);
+  prediction_->control_computed(t.output);
   t.t_compute = util::monotonic_now_ns();
 }
 
@@ -282,16 +255,7 @@ void Cycle::send(Trace& t) {
   t.t_sent = util::monotonic_now_ns();
   if (t.sent == io::SendStatus::sent) {
     ++stats_.commands_sent;
-    const protocol::CommandFrame& f = t.frame;
-    if ((f.flags & protocol::flag_stop) != 0) {
-      predictor_.reset();  // the module stops and starts again from where the robot stands
-    } else if (cfg_.prediction.enabled) {
-      predictor_.command_sent(
-          dev_.link.stats().last_sent_seq,
-          prediction::ChainStep{f.ddx_mm, f.ddy_mm, f.ddz_mm, f.dz_mm, f.dtheta_x_deg,
-                                f.dtheta_y_deg, (f.flags & protocol::flag_motion) != 0},
-          run_seconds(t, t_send, delay_ns_));
-    }
+    prediction_->command_sent(t.frame, dev_.link.stats().last_sent_seq, t_send);
   }
   t.overrun = t.t_sent - t.t_sync > period_ns_;
   if (t.overrun) ++stats_.overruns;
@@ -351,7 +315,7 @@ void Cycle::record(const Trace& t) {
   rec.pred_theta_x_deg = t.prediction.theta_x_deg;
   rec.pred_theta_y_deg = t.prediction.theta_y_deg;
   rec.ahead_mm = t.prediction.ahead_mm;
-  rec.lag_ms = cfg_.prediction.enabled ? std::max(-1.0, predictor_.lag_s() * 1000.0) : -1.0;
+  rec.lag_ms = prediction_->lag_ms();
   telemetry_.push(rec);
 }
 

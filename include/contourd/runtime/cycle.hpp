@@ -6,6 +6,7 @@
 // makes an unbounded system call.
 #include <atomic>
 #include <cstdint>
+#include <memory>
 
 #include "contourd/config/config.hpp"
 #include "contourd/control/control_law.hpp"
@@ -13,9 +14,9 @@
 #include "contourd/io/robot_link.hpp"
 #include "contourd/io/sync_source.hpp"
 #include "contourd/io/tool_sensors.hpp"
-#include "contourd/prediction/tool_predictor.hpp"
 #include "contourd/runtime/cycle_progress.hpp"
 #include "contourd/runtime/fault_monitor.hpp"
+#include "contourd/runtime/predictive_mode.hpp"
 #include "contourd/runtime/run_clock.hpp"
 #include "contourd/runtime/state_machine.hpp"
 #include "contourd/runtime/telemetry.hpp"
@@ -114,17 +115,7 @@ class Cycle {
   void limit(Trace& t);
   void send(Trace& t);
   void record(const Trace& t);
-  void observe_status(const Trace& t);
   void publish_progress(const Trace& t);
-  /// An instant of this cycle on the run clock, seconds: the predictor's time base. On the
-  /// robot's clock (sync.source: robot) only the robot's time and the configured delay count:
-  /// the status is the sync, the reading and the command follow it by sync_delay_s, so that a
-  /// lockstep run stays the same on an idle and a loaded machine. Otherwise the sync's time
-  /// plus how long after it `t_ns` really was.
-  double run_seconds(const Trace& t, util::Nanos t_ns, util::Nanos robot_clock_offset_ns) const {
-    const util::Nanos offset = robot_clock_ ? robot_clock_offset_ns : t_ns - t.t_sync;
-    return static_cast<double>(t.run_time + offset) * 1e-9;
-  }
   void log_link_changes();
   void report_datagrams(const io::LinkStats& ls);
 
@@ -133,7 +124,7 @@ class Cycle {
   TelemetryChannel& telemetry_;
   CycleInputs& inputs_;
   control::ControlLaw control_law_;
-  prediction::ToolPredictor predictor_;
+  std::unique_ptr<PredictiveMode> prediction_;  ///< the model, or none (the paper's law)
   control::AxisGains gains_;
   StateMachine machine_;
   FaultMonitor faults_;
@@ -157,9 +148,6 @@ class Cycle {
   bool reset_button_was_down_ = false;
   bool joystick_was_late_ = false;
   bool at_workspace_limit_ = false;
-  bool robot_clock_;  ///< sync.source: robot (run_seconds)
-  std::uint64_t status_frames_seen_ = 0;
-  control::Vec3 last_step_tool_mm_ = control::Vec3::Zero();  ///< tangential step last cycle
   double last_good_dz_mm_ =
       0;  ///< extension of the last good reading: the TCP while a sensor fails
 };
