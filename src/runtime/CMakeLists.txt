@@ -1,5 +1,6 @@
 add_library(contourd_runtime STATIC
   cycle.cpp
+  link_report.cpp
   predictive_mode.cpp
   model_prediction.cpp
   fault_monitor.cpp

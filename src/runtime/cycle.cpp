@@ -18,8 +18,7 @@ constexpr util::Nanos stop_check_ns = 50'000'000;
 
 Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& telemetry,
              CycleInputs& inputs, bool dry_run)
-    : cfg_(cfg),
-      dev_(devices),
+    : dev_(devices),
       telemetry_(telemetry),
       inputs_(inputs),
       control_law_(cfg.control, cfg.motion, cfg.cycle.period_s, cfg.prediction),
@@ -30,6 +29,7 @@ Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& 
       limiter_(cfg.safety, cfg.cycle.period_s),
       run_clock_(cfg.sync.source == config::SyncSource::robot),
       test_signal_(cfg.test_signal),
+      link_report_(telemetry),
       period_ns_(util::seconds_to_ns(cfg.cycle.period_s)),
       delay_ns_(util::seconds_to_ns(cfg.cycle.sync_delay_s)),
       timeout_ns_(util::seconds_to_ns(cfg.sync.timeout_s)) {
@@ -54,16 +54,12 @@ void Cycle::send_stop() {
 }
 
 void Cycle::run_once() {
-  if (start_ns_ == 0) start_ns_ = util::monotonic_now_ns();
   Trace t;
   if (!wait_for_sync(t)) return;  // stop requested while waiting: run() sends the STOP
   observe_robot(t);
   wait_sync_delay(t);
   read_inputs(t);
-  t.fault = faults_.check(t.sync, t.sensors, t.joystick, machine_.state(), t.t_read);
-  // The operator's software stop is a fault like any other: latched, STOP sent, reset needed.
-  t.stop_requested = inputs_.operator_stop.exchange(false);
-  if (t.stop_requested && t.fault == Fault::none) t.fault = Fault::operator_stop;
+  check_faults(t);
   decide(t);
   compute(t);
   limit(t);
@@ -72,15 +68,8 @@ void Cycle::run_once() {
   publish_progress(t);
 }
 
-void Cycle::publish_progress(const Trace& t) {
-  progress_.state.store(machine_.state(), std::memory_order_relaxed);
-  progress_.fault.store(machine_.latched(), std::memory_order_relaxed);
-  if (t.synced) progress_.synced_cycles.fetch_add(1, std::memory_order_relaxed);
-  progress_.cycles.fetch_add(1, std::memory_order_relaxed);
-  progress_.heartbeat.fetch_add(1, std::memory_order_relaxed);
-}
-
 bool Cycle::wait_for_sync(Trace& t) {
+  if (start_ns_ == 0) start_ns_ = util::monotonic_now_ns();  // run_once() without run()
   const util::Nanos deadline = util::monotonic_now_ns() + timeout_ns_;
   for (;;) {
     t.sync = dev_.sync.wait(std::min(deadline, util::monotonic_now_ns() + stop_check_ns));
@@ -97,54 +86,21 @@ bool Cycle::wait_for_sync(Trace& t) {
 
 void Cycle::observe_robot(Trace& t) {
   dev_.link.poll(util::monotonic_now_ns());
-  log_link_changes();
+  const LinkChanges changes = link_report_.observe(dev_.link, util::monotonic_now_ns());
+  if (changes.came_up) robot_connected();
+  t.new_connection = changes.new_connection;
   t.link_connected = dev_.link.state() == io::LinkState::connected;
   t.run_time = run_clock_.at_sync(t.t_sync, dev_.link);
   prediction_->observe_status(dev_.link, t.run_time, t.t_sync);
   dev_.joystick.begin_cycle(t.run_time);  // a scripted stick plays this time meanwhile
 }
 
-void Cycle::log_link_changes() {
-  const io::LinkState now = dev_.link.state();
-  const io::LinkStats& ls = dev_.link.stats();
-  if (ls.protocol_errors != protocol_errors_seen_) {
-    protocol_errors_seen_ = ls.protocol_errors;
-    telemetry_.log(LogLevel::error, "%s", dev_.link.last_error());
-  }
-  report_datagrams(ls);
-  if (now == link_state_seen_) return;
-  if (now == io::LinkState::connected) {
-    faults_.robot_connected(util::monotonic_now_ns());
-    limiter_.robot_connected();
-    prediction_->restart();  // the robot starts each connection from where it stands
-    telemetry_.log(LogLevel::info, "robot connected (connection %llu)", number(ls.connects));
-  } else if (link_state_seen_ == io::LinkState::connected) {
-    telemetry_.log(LogLevel::warn, "robot disconnected: %s", dev_.link.last_error());
-  }
-  link_state_seen_ = now;
-}
-
-// Datagrams a datagram link ignored (from strangers, undecodable) and messages it lost: counted
-// always, reported at most once a second, so that a flood cannot flood the log too.
-void Cycle::report_datagrams(const io::LinkStats& ls) {
-  constexpr util::Nanos report_interval_ns = 1'000'000'000;
-  const std::uint64_t ignored = ls.foreign_datagrams + ls.bad_datagrams;
-  if (ignored == ignored_datagrams_seen_ && ls.messages_lost == messages_lost_seen_) return;
-  const util::Nanos now = util::monotonic_now_ns();
-  if (datagrams_reported_ns_ != 0 && now - datagrams_reported_ns_ < report_interval_ns) return;
-  if (ignored != ignored_datagrams_seen_) {
-    telemetry_.log(LogLevel::warn, "robot link: %llu datagrams ignored (%llu in all); newest: %s",
-                   number(ignored - ignored_datagrams_seen_), number(ignored),
-                   dev_.link.last_error());
-  }
-  if (ls.messages_lost != messages_lost_seen_) {
-    telemetry_.log(LogLevel::warn, "robot link: %llu messages lost (%llu in all, in %llu gaps)",
-                   number(ls.messages_lost - messages_lost_seen_), number(ls.messages_lost),
-                   number(ls.seq_gaps));
-  }
-  ignored_datagrams_seen_ = ignored;
-  messages_lost_seen_ = ls.messages_lost;
-  datagrams_reported_ns_ = now;
+// The robot starts each connection from where it stands: its silence, its workspace box and its
+// path are measured from there.
+void Cycle::robot_connected() {
+  faults_.robot_connected(util::monotonic_now_ns());
+  limiter_.robot_connected();
+  prediction_->restart();
 }
 
 // The constant delay between sync and sensing (paper 4.1).
@@ -161,12 +117,12 @@ void Cycle::read_inputs(Trace& t) {
   const double deadzone = control_law_.motion().joystick_deadzone;
   t.neutral = control::apply_deadzone(t.joystick.jx, deadzone) == 0.0 &&
               control::apply_deadzone(t.joystick.jy, deadzone) == 0.0;
-  if (t.joystick.late && !joystick_was_late_) {
+  t.joystick_changes = joystick_edges_.observe(t.joystick);
+  if (t.joystick_changes.fell_late) {
     telemetry_.log(LogLevel::warn,
                    "cycle %llu: joystick script not played in time; using an older sample",
                    number(t.cycle));
   }
-  joystick_was_late_ = t.joystick.late;
   apply_reloaded_settings(t);
 }
 
@@ -183,20 +139,22 @@ void Cycle::apply_reloaded_settings(Trace& t) {
                  t.mode_changed ? control::to_string(s.motion.mode) : "");
 }
 
+void Cycle::check_faults(Trace& t) {
+  t.fault = faults_.check(t.sync, t.sensors, t.joystick, machine_.state(), t.t_read);
+  // The operator's software stop is a fault like any other: latched, STOP sent, reset needed.
+  t.stop_requested = inputs_.operator_stop.exchange(false);
+  if (t.stop_requested && t.fault == Fault::none) t.fault = Fault::operator_stop;
+}
+
 void Cycle::decide(Trace& t) {
-  const bool reset_button_edge = t.joystick.reset && !reset_button_was_down_;
-  reset_button_was_down_ = t.joystick.reset;
-  const std::uint64_t connects = dev_.link.stats().connects;
   Observation obs;
   obs.link_connected = t.link_connected;
   obs.robot_ready = dev_.link.condition() == io::RobotCondition::ok;
-  obs.new_connection = connects != connects_seen_;
-  connects_seen_ = connects;
+  obs.new_connection = t.new_connection;
   obs.joystick_neutral = t.neutral;
-  obs.joystick_replugged = t.joystick.generation != joystick_generation_;
-  joystick_generation_ = t.joystick.generation;
+  obs.joystick_replugged = t.joystick_changes.replugged;
   obs.mode_changed = t.mode_changed;
-  obs.reset_request = inputs_.reset_request.exchange(false) || reset_button_edge;
+  obs.reset_request = inputs_.reset_request.exchange(false) || t.joystick_changes.reset_pressed;
   t.reset_requested = obs.reset_request;
   obs.fault = t.fault;
   t.decision = machine_.step(obs);
@@ -242,11 +200,10 @@ void Cycle::limit(Trace& t) {
     t.frame = limiter_.hold(t.output.dz_mm);
   }
   t.workspace_held = motion && limiter_.last_report().workspace_held;
-  if (t.workspace_held && !at_workspace_limit_) {
+  if (workspace_reached_.rose(t.workspace_held)) {
     telemetry_.log(LogLevel::warn, "cycle %llu: workspace box reached; translation held",
                    number(t.cycle));
   }
-  at_workspace_limit_ = t.workspace_held;
 }
 
 void Cycle::send(Trace& t) {
@@ -317,6 +274,14 @@ void Cycle::record(const Trace& t) {
   rec.ahead_mm = t.prediction.ahead_mm;
   rec.lag_ms = prediction_->lag_ms();
   telemetry_.push(rec);
+}
+
+void Cycle::publish_progress(const Trace& t) {
+  progress_.state.store(machine_.state(), std::memory_order_relaxed);
+  progress_.fault.store(machine_.latched(), std::memory_order_relaxed);
+  if (t.synced) progress_.synced_cycles.fetch_add(1, std::memory_order_relaxed);
+  progress_.cycles.fetch_add(1, std::memory_order_relaxed);
+  progress_.heartbeat.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace contourd::runtime

@@ -1,9 +1,25 @@
 #pragma once
-// The real-time cycle, as in the paper: sync -> delay -> inputs -> faults -> decision -> control
-// -> limits -> send -> telemetry, one named stage each (run_once). Owns nothing but its own
-// state: the devices, the telemetry channel and the inputs from other threads (stop, reset,
-// reloaded settings) are handed in. After construction nothing in run_once() allocates, locks or
-// makes an unbounded system call.
+// The real-time cycle, as in the paper. One cycle, run_once(), is these stages, in this order,
+// and nothing else (tests/runtime/cycle_shape_test.py holds run_once to this list):
+//
+//   wait_for_sync     sync: a GPIO edge, the robot's status frame or the timer (or a timeout)
+//   observe_robot     the link polled and its news reported (LinkReport), the run's clock, the
+//                     robot's status to the predictive mode
+//   wait_sync_delay   the constant delay between sync and sensing (paper 4.1)
+//   read_inputs       joystick, tool sensors (the reading to the predictive mode), reloaded
+//                     settings
+//   check_faults      the first fault of this cycle (FaultMonitor), or the operator's stop
+//   decide            the state machine's decision (StateMachine)
+//   compute           the control law (control::ControlLaw), with the predictive mode's
+//                     readings when it has them (PredictiveMode)
+//   limit             every limit on the command (safety::CommandLimiter)
+//   send              the frame to the robot
+//   record            the cycle's telemetry row
+//   publish_progress  the heartbeat and the state for a supervisor (CycleProgress)
+//
+// Owns nothing but its stages' collaborators and a little state: the devices, the telemetry
+// channel and the inputs from other threads (stop, reset, reloaded settings) are handed in.
+// After construction nothing in run_once() allocates, locks or makes an unbounded system call.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -15,7 +31,10 @@
 #include "contourd/io/sync_source.hpp"
 #include "contourd/io/tool_sensors.hpp"
 #include "contourd/runtime/cycle_progress.hpp"
+#include "contourd/runtime/edges.hpp"
 #include "contourd/runtime/fault_monitor.hpp"
+#include "contourd/runtime/joystick_edges.hpp"
+#include "contourd/runtime/link_report.hpp"
 #include "contourd/runtime/predictive_mode.hpp"
 #include "contourd/runtime/run_clock.hpp"
 #include "contourd/runtime/state_machine.hpp"
@@ -83,12 +102,14 @@ class Cycle {
     bool synced = false;
     util::Nanos t_sync = 0;  ///< the sync's time (now, when it timed out)
     bool link_connected = false;
+    bool new_connection = false;  ///< a connection was made since the last cycle
     util::Nanos run_time = 0;
     util::Nanos t_wake = 0;
     util::Nanos t_read = 0;
     util::Nanos t_compute = 0;
     util::Nanos t_sent = 0;
     io::JoystickState joystick;
+    JoystickChanges joystick_changes;
     io::SensorRead sensors;
     bool neutral = false;
     bool mode_changed = false;
@@ -105,51 +126,45 @@ class Cycle {
     bool overrun = false;
   };
 
-  bool wait_for_sync(Trace& t);
+  // The stages, in their order.
+  bool wait_for_sync(Trace& t);  ///< false: a stop was requested while waiting
   void observe_robot(Trace& t);
   void wait_sync_delay(Trace& t);
   void read_inputs(Trace& t);
-  void apply_reloaded_settings(Trace& t);
+  void check_faults(Trace& t);
   void decide(Trace& t);
   void compute(Trace& t);
   void limit(Trace& t);
   void send(Trace& t);
   void record(const Trace& t);
   void publish_progress(const Trace& t);
-  void log_link_changes();
-  void report_datagrams(const io::LinkStats& ls);
 
-  const config::Config& cfg_;
+  void apply_reloaded_settings(Trace& t);
+  void robot_connected();
+
   CycleDevices dev_;
   TelemetryChannel& telemetry_;
   CycleInputs& inputs_;
   control::ControlLaw control_law_;
   std::unique_ptr<PredictiveMode> prediction_;  ///< the model, or none (the paper's law)
-  control::AxisGains gains_;
+  control::AxisGains gains_;                    ///< the test signal's set points are on them
   StateMachine machine_;
   FaultMonitor faults_;
   safety::CommandLimiter limiter_;
   RunClock run_clock_;
   TestSignal test_signal_;
+  LinkReport link_report_;
+  JoystickEdges joystick_edges_;
+  RisingEdge workspace_reached_;  ///< logged once each time the box holds a translation back
   CycleStats stats_;
   CycleProgress progress_;
 
   util::Nanos period_ns_;
   util::Nanos delay_ns_;
   util::Nanos timeout_ns_;
-  util::Nanos start_ns_ = 0;
-  std::uint64_t connects_seen_ = 0;
-  std::uint64_t protocol_errors_seen_ = 0;
-  std::uint64_t ignored_datagrams_seen_ = 0;  // foreign + bad, as of the last report
-  std::uint64_t messages_lost_seen_ = 0;
-  util::Nanos datagrams_reported_ns_ = 0;  // at most one report a second
-  io::LinkState link_state_seen_ = io::LinkState::disconnected;
-  std::uint32_t joystick_generation_ = 0;
-  bool reset_button_was_down_ = false;
-  bool joystick_was_late_ = false;
-  bool at_workspace_limit_ = false;
-  double last_good_dz_mm_ =
-      0;  ///< extension of the last good reading: the TCP while a sensor fails
+  util::Nanos start_ns_ = 0;  ///< the first cycle's start: telemetry's t_s counts from it
+  /// Extension of the last good reading: the TCP while a sensor fails.
+  double last_good_dz_mm_ = 0;
 };
 
 }  // namespace contourd::runtime
