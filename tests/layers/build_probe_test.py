@@ -93,7 +93,7 @@ class BuildProbe(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.layers = load_check_layers()
-        cls.rooms = cls.layers.read_layers(os.path.join(SOURCE, "tools", "layers.txt"))
+        cls.rooms, _ = cls.layers.read_layers(os.path.join(SOURCE, "tools", "layers.txt"))
         with open(os.path.join(BINARY, "compile_commands.json"), encoding="utf-8") as f:
             entries = {os.path.realpath(e["file"]): e for e in json.load(f)}
         cls.compilers = {}
