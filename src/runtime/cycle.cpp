@@ -85,8 +85,9 @@ bool Cycle::wait_for_sync(Trace& t) {
 }
 
 void Cycle::observe_robot(Trace& t) {
-  dev_.link.poll(util::monotonic_now_ns());
-  const LinkChanges changes = link_report_.observe(dev_.link, util::monotonic_now_ns());
+  t.t_polled = util::monotonic_now_ns();
+  dev_.link.poll(t.t_polled);
+  const LinkChanges changes = link_report_.observe(dev_.link, t.t_polled);
   if (changes.came_up) robot_connected();
   t.new_connection = changes.new_connection;
   t.link_connected = dev_.link.state() == io::LinkState::connected;
@@ -140,7 +141,7 @@ void Cycle::apply_reloaded_settings(Trace& t) {
 }
 
 void Cycle::check_faults(Trace& t) {
-  t.fault = faults_.check(t.sync, t.sensors, t.joystick, machine_.state(), t.t_read);
+  t.fault = faults_.check(t.sync, t.sensors, t.joystick, machine_.state(), t.t_polled, t.t_read);
   // The operator's software stop is a fault like any other: latched, STOP sent, reset needed.
   t.stop_requested = inputs_.operator_stop.exchange(false);
   if (t.stop_requested && t.fault == Fault::none) t.fault = Fault::operator_stop;

@@ -32,13 +32,14 @@ FaultMonitor::FaultMonitor(const config::Config& cfg, const io::RobotLink& link)
       overrun_fault_streak_(cfg.cycle.overrun_fault_streak) {}
 
 Fault FaultMonitor::check(const io::SyncEvent& sync, const io::SensorRead& sensors,
-                          const io::JoystickState& joystick, State state, util::Nanos t_read_ns) {
+                          const io::JoystickState& joystick, State state, util::Nanos t_polled_ns,
+                          util::Nanos t_read_ns) {
   const bool running = state == State::running;
   const bool expecting_sync = running || state == State::ready;
   Fault f = expecting_sync ? check_sync(sync) : Fault::none;
   if (f == Fault::none) f = check_sensors(sensors, running, t_read_ns);
   if (f == Fault::none) f = check_robot(running);
-  if (f == Fault::none && expecting_sync && robot_silent(t_read_ns)) f = Fault::robot_silent;
+  if (f == Fault::none && expecting_sync && robot_silent(t_polled_ns)) f = Fault::robot_silent;
   if (f == Fault::none && expecting_sync && !joystick.connected) f = Fault::joystick_lost;
   if (f == Fault::none && overrun_streak_ >= overrun_fault_streak_) f = Fault::overrun_streak;
   return f;

@@ -37,6 +37,7 @@ class EgmFaultInjection : public CycleRig {
 
   void expect_latched(Fault expected, const std::function<void()>& inject, int max_cycles = 400) {
     const std::size_t replies_before = egm_robot_->reply_count();
+    const std::uint64_t sent_before = cycle_->stats().commands_sent;
     inject();
     TelemetryRecord r;
     for (int i = 0; i < max_cycles && cycle_->state() != State::fault; ++i) r = pulse_cycle();
@@ -49,7 +50,10 @@ class EgmFaultInjection : public CycleRig {
       EXPECT_FALSE(after.motion);
     }
     if (link_->state() == io::LinkState::connected) {
-      ASSERT_TRUE(egm_robot_->wait_for_replies(replies_before + 2, 2s));
+      // Every reference sent since the injection, the last ones too: the fake's receiving
+      // thread may lag the cycle on a busy machine.
+      const std::uint64_t sent = cycle_->stats().commands_sent - sent_before;
+      ASSERT_TRUE(egm_robot_->wait_for_replies(replies_before + sent, 2s));
       const auto replies = egm_robot_->replies();
       bool held = false;
       for (std::size_t i = replies_before; i < replies.size(); ++i) {

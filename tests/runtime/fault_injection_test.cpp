@@ -232,6 +232,8 @@ TEST_F(FaultInjection, RobotRefusedAtStartIsNotAFaultAndNothingMoves) {
     pulse_cycle();
   }
   EXPECT_EQ(cycle_->state(), State::running);
+  // The kernel completes the connect before the fake's thread counts it: wait for the count.
+  EXPECT_TRUE(robot_.wait_for_connections(1, 5s));
   EXPECT_EQ(robot_.connections(), 1u);
 }
 

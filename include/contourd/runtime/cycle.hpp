@@ -104,6 +104,7 @@ class Cycle {
     bool link_connected = false;
     bool new_connection = false;  ///< a connection was made since the last cycle
     util::Nanos run_time = 0;
+    util::Nanos t_polled = 0;  ///< when observe_robot() looked at the link
     util::Nanos t_wake = 0;
     util::Nanos t_read = 0;
     util::Nanos t_compute = 0;

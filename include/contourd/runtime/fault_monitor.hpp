@@ -26,9 +26,13 @@ class FaultMonitor {
 
   /// The first fault of this cycle, or Fault::none. `state` is the state before this cycle's
   /// decision: the sync, a silent robot and the joystick are expected only in ready and running,
-  /// falling behind and a stuck sensor only matter while running.
+  /// falling behind and a stuck sensor only matter while running. The robot's silence is judged
+  /// at `t_polled_ns`, when the cycle last looked at the link: the link's own judgement of it
+  /// (an EGM session that ended) is of the same instant, so that the one with the shorter
+  /// timeout always speaks first, however late the thread runs after the look.
   Fault check(const io::SyncEvent& sync, const io::SensorRead& sensors,
-              const io::JoystickState& joystick, State state, util::Nanos t_read_ns);
+              const io::JoystickState& joystick, State state, util::Nanos t_polled_ns,
+              util::Nanos t_read_ns);
 
   /// The cycle began sending its command at `t_send_ns` (a sync stamped before it is an
   /// overlap; one stamped during the send may be the robot's answer to it); `overrun`: the cycle
