@@ -37,6 +37,16 @@ def cell_argv(cell_bin, scenario_path, *, sysfs_dir, truth_path, clock, options=
             "--truth", truth_path, "--clock", clock, *options]
 
 
+def fifo_prefix(priority):
+    """`chrt -f PRIORITY` to start a program with SCHED_FIFO at that priority, when this process
+    may (root, or CAP_SYS_NICE); else nothing: the program runs at normal priority."""
+    try:
+        ok = subprocess.run(["chrt", "-f", str(priority), "true"], capture_output=True).returncode
+    except OSError:
+        return []
+    return ["chrt", "-f", str(priority)] if ok == 0 else []
+
+
 def free_udp_port():
     """A UDP port on 127.0.0.1 that nothing holds now (for contourd's robot.egm.port: the cell's
     UdpUc device must know it before contourd binds it)."""

@@ -90,6 +90,14 @@ def effective_config(daemon_bin, sources):
     return listed.stdout.split("\n")
 
 
+def lockstep_wall_timeout_s(preset):
+    """The cell's lockstep.wall_timeout_s for a preset: how long of real time it waits for the
+    PC's answer before it counts the PC as silent (src/cell/presets/PRESET.yaml)."""
+    path = os.path.join(paths.CELL_PRESETS, preset + ".yaml")
+    with open(path, encoding="utf-8") as f:
+        return yaml_text.scalar(f.read(), "lockstep.wall_timeout_s", path)
+
+
 def check_config(daemon_bin, args):
     """contourd --check-config on these arguments; a Failure with its messages when refused."""
     check = subprocess.run([daemon_bin] + ["--check-config" if a == "--config" else a
@@ -107,9 +115,13 @@ def run_overlay(scenario, port, sysfs_root, csv_path, clock=None, egm_port=None,
     daemon reads its sensors as soon as the sync comes (cycle.sync_delay_s 0): the cell holds
     each status frame back until its sensor files hold the joints at lockstep.sensor_read_s of
     simulated time, so the sensing delay is already the cell's, and a wall-clock sleep on top of
-    it would only slow the run, not move the reading in simulated time. hmi: (listen,
-    token_file) for the operator's page, else it stays off. extra: more dotted keys the caller
-    sets (they win)."""
+    it would only slow the run, not move the reading in simulated time. For the same reason
+    the daemon's wall-clock supervision is widened in lockstep to the cell's own
+    lockstep.wall_timeout_s (the robot's time stands still while the PC is late, so a late PC
+    is the host's load, not a silent robot): sync.timeout_s, robot.egm.timeout_s, and no
+    overrun streak fault. In real time the cycle runs SCHED_FIFO, as on a cell PC (when
+    permitted). hmi: (listen, token_file) for the operator's page, else it stays off. extra:
+    more dotted keys the caller sets (they win)."""
     op = scenario["operator"]
     speed = scenario["speed_mm_s"]
     values = {
@@ -131,6 +143,13 @@ def run_overlay(scenario, port, sysfs_root, csv_path, clock=None, egm_port=None,
         values["motion.programmed.speed_mm_s"] = f"{speed:g}"
     if clock == "lockstep":
         values["cycle.sync_delay_s"] = 0
+        wall_timeout_s = lockstep_wall_timeout_s(scenario["preset"])
+        values["sync.timeout_s"] = wall_timeout_s
+        values["robot.egm.timeout_s"] = wall_timeout_s
+        values["cycle.overrun_fault_streak"] = 100000
+    elif clock == "realtime":
+        values["realtime.sched_fifo"] = "true"
+        values["realtime.lock_memory"] = "true"
     if hmi is not None:
         values["hmi.listen"] = hmi[0]
         values["hmi.token_file"] = hmi[1] or '""'
@@ -212,12 +231,16 @@ def run(scenario_path, out, *, build=paths.DEFAULT_BUILD, clock="auto", timeout_
     result_json = os.path.join(out, results.RESULT_JSON)
     # The cell's EGM device streams to this port (an EGM preset; a socket one ignores it).
     egm_port = processes.free_udp_port()
+    # In real time the cell stands in for a controller that is a real-time machine of its own:
+    # SCHED_FIFO below the daemon's cycle (realtime.priority 80), when permitted, so that other
+    # load on this PC does not starve the robot's clock.
+    fifo = processes.fifo_prefix(70) if clock == "realtime" else []
     cell = processes.start(
-        processes.cell_argv(cell_bin, scenario_path, sysfs_dir=sysfs, truth_path=truth_csv,
-                            clock=clock,
-                            options=["--accept-timeout-s", "30", "--result", result_json,
-                                     "--egm-port", str(egm_port)] +
-                            (["--robot-program", robot_program] if robot_program else [])),
+        fifo + processes.cell_argv(
+            cell_bin, scenario_path, sysfs_dir=sysfs, truth_path=truth_csv, clock=clock,
+            options=["--accept-timeout-s", "30", "--result", result_json,
+                     "--egm-port", str(egm_port)] +
+            (["--robot-program", robot_program] if robot_program else [])),
         cell_log)
     daemon = None
     daemon_told = False
