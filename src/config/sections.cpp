@@ -154,7 +154,8 @@ struct Setpoints {
   Reference dz, theta_x, theta_y;
 };
 
-/// control.prediction (issue 14); returns the `enabled` field, for the checks across sections.
+/// control.prediction (the predictive mode); returns the `enabled` field, for the checks across
+/// sections.
 Field read_prediction(MapReader& control, control::PredictionParams& p) {
   MapReader m = control.child("prediction", Need::optional);
   Field enabled = m.flag("enabled", p.enabled, Need::optional);

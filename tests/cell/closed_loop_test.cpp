@@ -154,7 +154,7 @@ TEST(ClosedLoop, WithoutCompensationThePlateLosesContactOrRange) {
 }
 
 TEST(ClosedLoop, TheTruthJudgesEveryPhysicsStepNotOnlyTheSamples) {
-  // Issue 12 A.1: what happens between two robot cycles counts. The cell's own step hook sees
+  // What happens between two robot cycles counts. The cell's own step hook sees
   // every 1 ms physics step; the truth rows' step counts and extremes, and the run's totals,
   // must cover exactly those steps.
   TempDir dir;
@@ -196,7 +196,7 @@ TEST(ClosedLoop, TheTruthJudgesEveryPhysicsStepNotOnlyTheSamples) {
 }
 
 TEST(ClosedLoop, AnEdgesImpactSpikeDoesNotTripMotionSupervision) {
-  // Issue 12 A.9: a 4 mm drop across the path. The plate lands on the lower level with a
+  // A 4 mm drop across the path. The plate lands on the lower level with a
   // contact force spike of a millisecond or two, far above tool.collision_force_N, while the
   // shaft is mid-stroke: the robot's motors feel only the shaft (pneumatic force, damping, end
   // stop), so the run goes on to the far end.

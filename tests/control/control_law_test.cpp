@@ -175,7 +175,7 @@ TEST(ControlLaw, SetpointsMoveTheErrorWithoutKick) {
   EXPECT_DOUBLE_EQ(c.s, 0.6);        // |e| = 4 of 10
 }
 
-// ---- the predictive mode (issue 14) ----
+// ---- the predictive mode ----
 
 PredictionParams predictive() {
   PredictionParams p;

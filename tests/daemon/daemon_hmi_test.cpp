@@ -1,4 +1,4 @@
-// The operator's page served by the real daemon, under abuse (issue 15): while the test drives
+// The operator's page served by the real daemon, under abuse: while the test drives
 // the cycle in lockstep, 50 WebSocket clients stream, one never reads, and a stream of
 // malformed, oversized and traversal requests arrives. Every cycle must still be answered, the
 // daemon must stay up and stop cleanly, and its log must stay short.

@@ -1,5 +1,5 @@
 // The HMI server over real sockets: what it serves, who may act, and what a hostile or broken
-// client gets (issue 15, "Abuse"). A fake cycle feeds it records and answers its actions the way
+// client gets. A fake cycle feeds it records and answers its actions the way
 // the real cycle does (a request is taken at the next record, which says the outcome).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>

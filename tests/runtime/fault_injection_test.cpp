@@ -51,9 +51,9 @@ class FaultInjection : public CycleRig {
   }
 };
 
-// The README's fault table, row by row: sync_timeout, sync_burst, sync_overlap, sync_error, the
-// four sensor faults, contact_lost, link_down, robot_silent, robot_watchdog, robot_rejected,
-// robot_behind, joystick_lost, overrun_streak.
+// The fault table of src/daemon/README.md, row by row: sync_timeout, sync_burst, sync_overlap,
+// sync_error, the four sensor faults, contact_lost, link_down, robot_silent, robot_watchdog,
+// robot_rejected, robot_behind, joystick_lost, overrun_streak.
 
 TEST_F(FaultInjection, SyncTimeout) {
   reach_running();

@@ -1,7 +1,7 @@
 #pragma once
 // Every fault the cycle looks for, in one place and in the order of the cycle: the sync, the
 // tool's sensors, the robot's status, the joystick, the cycle's own timing. The first one found
-// is the cycle's fault; the state machine latches it (README.md, "Safety and faults").
+// is the cycle's fault; the state machine latches it (src/daemon/README.md, "States and faults").
 #include <array>
 #include <cstdint>
 

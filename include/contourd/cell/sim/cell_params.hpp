@@ -21,7 +21,7 @@ struct ServoLag {
 };
 
 /// How the PC commands the robot: the RAPID socket program (rapid/ContourServer.mod, time-specified
-/// moves of 20 ms and more), or Externally Guided Motion (a 4 ms robot-clocked path, issue 13).
+/// moves of 20 ms and more), or Externally Guided Motion (a 4 ms robot-clocked path).
 enum class RobotInterface : std::uint8_t { socket, egm };
 
 struct RobotTiming {
