@@ -14,8 +14,9 @@
 //
 // Predictive mode (control.prediction): when the predictive model's readings for the moment
 // this command executes are given (PredictedReadings, from the prediction room's ToolPredictor),
-// the corrections are gain x their predicted errors (within the PIDs' output limits), the
-// joystick moves in the predicted plate's plane, and the motion priority is the product of the
+// each correction is the step's own predicted change whole plus gain x what the commands in
+// flight leave (within the PIDs' output limits), the joystick moves in the predicted plate's
+// plane, and the motion priority is the product of the
 // paper's factor on what the output limits leave of the predicted errors, a factor on the
 // measured errors (1 up to measured_free_scale x the paper's limits, 0 at measured_stop_scale x
 // them) and the blind horizon's (blind_horizon.hpp: the predictive law's own state). Otherwise
