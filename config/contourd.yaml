@@ -142,12 +142,12 @@ joystick:
                              # virtual joystick inside the daemon). default: sdl
   device: 0                  # SDL joystick: index (0, 1, ...) or a substring of its name.
                              # default: 0
-  axis_x: 0                  # SDL axis for tangential x; 0 to 31. default: 0
-  axis_y: 1                  # SDL axis for tangential y; 0 to 31, not axis_x. default: 1
+  axis_x: 0                  # SDL axis for tangential x; 0 to 255. default: 0
+  axis_y: 1                  # SDL axis for tangential y; 0 to 255, not axis_x. default: 1
   invert_x: false            # true | false. default: false
   invert_y: true             # true | false; most sticks report forward as negative. default: true
-  enable_button: 0           # Dead-man button, held for motion; 0 to 63. default: 0
-  reset_button: 1            # Clears a latched fault (stick in neutral); 0 to 63, not
+  enable_button: 0           # Dead-man button, held for motion; 0 to 255. default: 0
+  reset_button: 1            # Clears a latched fault (stick in neutral); 0 to 255, not
                              # enable_button. default: 1
   script: []                 # Only for source: script, and then REQUIRED and not empty:
                              # [[t_s, jx, jy, enable], ...] with t_s in s (0 or more, strictly
@@ -177,7 +177,7 @@ sensors:
   # from the device's sysfs files, then the two-point line through `calibration` gives the value.
   channels:
     dz:
-      index: 0                     # REQUIRED. K of in_voltageK_raw; 0 to 255.
+      index: 0                     # REQUIRED. K of in_voltageK_raw; 0 to 2147483647.
       calibration: [[0, -15], [3300, 15]]  # REQUIRED. Two points [mV, mm] with different mV
                                    # and different values (12-bit ADC at 0..3300 mV).
       min_mV: 0.0                  # Readings below this are a fault (broken wire), mV.
@@ -185,12 +185,12 @@ sensors:
       max_mV: 3300.0               # Readings above this are a fault, mV; more than min_mV.
                                    # default: 3300
     theta_x:
-      index: 1                     # REQUIRED. 0 to 255.
+      index: 1                     # REQUIRED. 0 to 2147483647.
       calibration: [[0, -30], [3300, 30]]  # REQUIRED. Two points [mV, deg].
       min_mV: 0.0                  # mV. default: 0
       max_mV: 3300.0               # mV. default: 3300
     theta_y:
-      index: 2                     # REQUIRED. 0 to 255.
+      index: 2                     # REQUIRED. 0 to 2147483647.
       calibration: [[0, -30], [3300, 30]]  # REQUIRED. Two points [mV, deg].
       min_mV: 0.0                  # mV. default: 0
       max_mV: 3300.0               # mV. default: 3300
@@ -231,7 +231,7 @@ sync:
                              # to 60. default: 0.5
   gpio:
     chip: gpiochip0          # GPIO chip: name, /dev/gpiochipN path or number. default: gpiochip0
-    line: 0                  # Line offset on the chip; 0 to 65535. default: 0
+    line: 0                  # Line offset on the chip; 0 to 65534. default: 0
     min_interval_s: 0.0      # Edges closer than this are a double-edge fault, s; 0 or more and
                              # less than cycle.period_s; 0 = half the period. default: 0
 

@@ -39,7 +39,7 @@ add_library(contourd_cell STATIC
 target_include_directories(contourd_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(contourd_cell
   PUBLIC contourd_cell_sim contourd_cell_rapid contourd_cell_geometry contourd_protocol
-         contourd_yaml contourd_vocabulary Eigen3::Eigen
+         contourd_util contourd_yaml contourd_vocabulary Eigen3::Eigen
   PRIVATE contourd_protocol_egm_pb)
 
 add_executable(contour-cell main.cpp)

@@ -37,7 +37,7 @@ Pose Cell::start_tcp() const {
   return tcp;
 }
 
-Cell::CreateResult Cell::create(const CellSetup& setup) {
+util::Result<std::unique_ptr<Cell>, Cell::CreateError> Cell::create(const CellSetup& setup) {
   std::unique_ptr<Cell> c(new Cell(setup));
   const PhysicsParams& ph = setup.tool.physics;
   c->dt_s_ = ph.timestep_s;
@@ -66,17 +66,17 @@ Cell::CreateResult Cell::create(const CellSetup& setup) {
   controller.log = setup.log;
   Cell* cell = c.get();
   auto loaded = RapidController::load(controller, *c->motion_, *c, [cell] { return cell->t_s(); });
-  if (auto* e = std::get_if<std::string>(&loaded)) return CreateError{*e, true};
-  c->controller_ = std::move(std::get<0>(loaded));
+  if (!loaded.ok()) return util::fail(CreateError{loaded.error(), true});
+  c->controller_ = loaded.take();
   auto physics = ToolPhysics::create(c->surface_, setup.tool, flange);
-  if (auto* e = std::get_if<std::string>(&physics)) return CreateError{*e};
-  c->physics_ = std::move(std::get<0>(physics));
+  if (!physics.ok()) return util::fail(CreateError{physics.error()});
+  c->physics_ = physics.take();
   auto sysfs = SysfsWriter::create(setup.sysfs_dir, setup.tool.sensors);
-  if (auto* e = std::get_if<std::string>(&sysfs)) return CreateError{*e};
-  c->sysfs_ = std::move(std::get<0>(sysfs));
+  if (!sysfs.ok()) return util::fail(CreateError{sysfs.error()});
+  c->sysfs_ = sysfs.take();
   auto truth = TruthLog::create(setup.truth_path);
-  if (auto* e = std::get_if<std::string>(&truth)) return CreateError{*e};
-  c->truth_ = std::move(std::get<0>(truth));
+  if (!truth.ok()) return util::fail(CreateError{truth.error()});
+  c->truth_ = truth.take();
   c->adc_ = std::make_unique<Adc>(setup.tool.sensors, setup.seed);
   return c;
 }
@@ -129,15 +129,14 @@ std::vector<std::byte> Cell::fresh_egm_message() {
 }
 
 void Cell::take_egm_datagram(std::span<const std::byte> bytes) {
-  std::string why;
-  const std::optional<EgmReference> r = decode_egm_sensor(bytes, why);
-  if (!r) {
+  const util::Result<EgmReference> r = decode_egm_sensor(bytes);
+  if (!r.ok()) {
     ++egm_bad_;
     // At most one line per second of controller time: a flood must not flood the log.
     if (setup_.log != nullptr && (egm_bad_logged_s_ < 0.0 || t_s() - egm_bad_logged_s_ >= 1.0)) {
       std::fprintf(setup_.log,
                    "contour-cell: t=%.3f s: EGM: ignored a datagram: %s (%llu so far)\n", t_s(),
-                   why.c_str(), static_cast<unsigned long long>(egm_bad_));
+                   r.error().c_str(), static_cast<unsigned long long>(egm_bad_));
       egm_bad_logged_s_ = t_s();
     }
     return;
@@ -145,7 +144,7 @@ void Cell::take_egm_datagram(std::span<const std::byte> bytes) {
   ++egm_replies_;
   last_egm_reply_s_ = t_s();
   egm_unanswered_ = false;
-  controller_->egm().take_reference(r->tcp, r->seqno, t_s());
+  controller_->egm().take_reference(r.value().tcp, r.value().seqno, t_s());
 }
 
 void Cell::transmit(std::span<const std::byte> bytes) {

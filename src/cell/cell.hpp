@@ -22,7 +22,6 @@
 #include <optional>
 #include <span>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "contourd/cell/sim/adc.hpp"
@@ -35,6 +34,7 @@
 #include "contourd/cell/sim/tool_physics.hpp"
 #include "contourd/cell/sim/truth_log.hpp"
 #include "contourd/protocol/frames.hpp"
+#include "contourd/util/result.hpp"
 #include "rapid_controller.hpp"
 
 namespace contourd::cell {
@@ -80,8 +80,7 @@ class Cell final : private ProgramOutput {
     std::string message;
     bool bad_input = false;
   };
-  using CreateResult = std::variant<std::unique_ptr<Cell>, CreateError>;
-  static CreateResult create(const CellSetup& setup);
+  static util::Result<std::unique_ptr<Cell>, CreateError> create(const CellSetup& setup);
 
   /// Lets the plate come to rest on the surface (physics.settle_s) before the program starts.
   void settle();

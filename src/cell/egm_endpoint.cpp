@@ -26,14 +26,14 @@ sockaddr_in loopback(std::uint16_t port) {
 
 }  // namespace
 
-EgmEndpoint::OpenResult EgmEndpoint::open(std::uint16_t pc_port) {
+util::Result<std::unique_ptr<EgmEndpoint>> EgmEndpoint::open(std::uint16_t pc_port) {
   std::unique_ptr<EgmEndpoint> e(new EgmEndpoint());
   e->pc_port_ = pc_port;
   e->fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (e->fd_ < 0) return std::string("EGM UDP socket: ") + std::strerror(errno);
+  if (e->fd_ < 0) return util::fail(std::string("EGM UDP socket: ") + std::strerror(errno));
   sockaddr_in a = loopback(0);
   if (::bind(e->fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-    return std::string("EGM UDP socket: bind 127.0.0.1: ") + std::strerror(errno);
+    return util::fail(std::string("EGM UDP socket: bind 127.0.0.1: ") + std::strerror(errno));
   }
   socklen_t len = sizeof a;
   ::getsockname(e->fd_, reinterpret_cast<sockaddr*>(&a), &len);

@@ -8,16 +8,16 @@
 #include <memory>
 #include <span>
 #include <string>
-#include <variant>
 #include <vector>
+
+#include "contourd/util/result.hpp"
 
 namespace contourd::cell {
 
 class EgmEndpoint {
  public:
-  using OpenResult = std::variant<std::unique_ptr<EgmEndpoint>, std::string>;
   /// Binds 127.0.0.1 on a free port; the PC is 127.0.0.1:`pc_port`.
-  static OpenResult open(std::uint16_t pc_port);
+  static util::Result<std::unique_ptr<EgmEndpoint>> open(std::uint16_t pc_port);
   ~EgmEndpoint();
   EgmEndpoint(const EgmEndpoint&) = delete;
   EgmEndpoint& operator=(const EgmEndpoint&) = delete;

@@ -44,20 +44,17 @@ std::vector<std::byte> encode_egm_robot(const EgmRobotState& s) {
   return bytes;
 }
 
-std::optional<EgmReference> decode_egm_sensor(std::span<const std::byte> bytes, std::string& why) {
+util::Result<EgmReference> decode_egm_sensor(std::span<const std::byte> bytes) {
   abb::egm::EgmSensor m;
   if (!m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
-    why = "not an EgmSensor message (" + std::to_string(bytes.size()) + " bytes)";
-    return std::nullopt;
+    return util::fail("not an EgmSensor message (" + std::to_string(bytes.size()) + " bytes)");
   }
   if (!m.has_header() || m.header().mtype() != abb::egm::EgmHeader::MSGTYPE_CORRECTION) {
-    why = "an EgmSensor without a CORRECTION header";
-    return std::nullopt;
+    return util::fail("an EgmSensor without a CORRECTION header");
   }
   if (!m.has_planned() || !m.planned().has_cartesian() || !m.planned().cartesian().has_pos() ||
       !m.planned().cartesian().has_orient()) {
-    why = "an EgmSensor without planned.cartesian pos and orient";
-    return std::nullopt;
+    return util::fail("an EgmSensor without planned.cartesian pos and orient");
   }
   const auto& pos = m.planned().cartesian().pos();
   const auto& q = m.planned().cartesian().orient();
@@ -67,8 +64,8 @@ std::optional<EgmReference> decode_egm_sensor(std::span<const std::byte> bytes, 
   const double norm =
       std::sqrt(q.u0() * q.u0() + q.u1() * q.u1() + q.u2() * q.u2() + q.u3() * q.u3());
   if (!r.tcp.trans.allFinite() || !std::isfinite(norm) || std::abs(norm - 1.0) > 1e-3) {
-    why = "an EgmSensor whose pose is not finite or whose quaternion is not a unit one";
-    return std::nullopt;
+    return util::fail(
+        "an EgmSensor whose pose is not finite or whose quaternion is not a unit one");
   }
   return r;
 }

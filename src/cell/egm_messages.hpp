@@ -4,13 +4,13 @@
 // that a mistake in either shows up against the other.
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "contourd/cell/geometry/pose.hpp"
 #include "contourd/cell/sim/egm_controller.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::cell {
 
@@ -25,6 +25,6 @@ struct EgmReference {
 };
 /// The EgmSensor in `bytes`, or why it is not one the cell can take (no planned cartesian pose
 /// with pos and orient, not a CORRECTION message, not decodable).
-std::optional<EgmReference> decode_egm_sensor(std::span<const std::byte> bytes, std::string& why);
+util::Result<EgmReference> decode_egm_sensor(std::span<const std::byte> bytes);
 
 }  // namespace contourd::cell

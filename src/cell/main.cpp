@@ -50,32 +50,33 @@ void print_calibration(const ToolModel& model) {
 }
 
 int run(int argc, char** argv) {
-  const auto parsed = parse_options(argc, argv, CONTOURD_CELL_PRESET_DIR);
-  if (const auto* e = std::get_if<std::string>(&parsed)) {
-    std::fprintf(stderr, "contour-cell: %s\n", e->c_str());
+  const contourd::util::Result<Options> parsed =
+      parse_options(argc, argv, CONTOURD_CELL_PRESET_DIR);
+  if (!parsed.ok()) {
+    std::fprintf(stderr, "contour-cell: %s\n", parsed.error().c_str());
     return exit_bad_input;
   }
-  const Options& o = std::get<Options>(parsed);
+  const Options& o = parsed.value();
   if (o.help) {
     std::fputs(usage().c_str(), stdout);
     return exit_ok;
   }
   const std::string tool_path = o.preset_dir + "/tool.yaml";
   const auto tool = load_tool_model(tool_path);
-  if (!tool.params) {
-    std::fprintf(stderr, "%s\n", tool.errors.c_str());
+  if (!tool.ok()) {
+    std::fprintf(stderr, "%s\n", tool.error().c_str());
     return exit_bad_input;
   }
   if (o.print_calibration) {
-    print_calibration(*tool.params);
+    print_calibration(tool.value());
     return exit_ok;
   }
-  const ScenarioLoad scenario = load_scenario(o.scenario);
-  if (!scenario.scenario) {
-    std::fprintf(stderr, "%s\n", scenario.errors.c_str());
+  const contourd::util::Result<Scenario> scenario = load_scenario(o.scenario);
+  if (!scenario.ok()) {
+    std::fprintf(stderr, "%s\n", scenario.error().c_str());
     return exit_bad_input;
   }
-  const Scenario& sc = *scenario.scenario;
+  const Scenario& sc = scenario.value();
   if (o.describe_scenario) {
     std::fputs(to_json(sc).c_str(), stdout);
     return exit_ok;
@@ -83,12 +84,12 @@ int run(int argc, char** argv) {
   const PresetName preset_name = o.preset.value_or(sc.preset);
   const std::string preset_path = o.preset_dir + "/" + to_string(preset_name) + ".yaml";
   const auto preset = load_preset(preset_path);
-  if (!preset.params) {
-    std::fprintf(stderr, "%s\n", preset.errors.c_str());
+  if (!preset.ok()) {
+    std::fprintf(stderr, "%s\n", preset.error().c_str());
     return exit_bad_input;
   }
 
-  const bool egm = preset.params->robot.interface == RobotInterface::egm;
+  const bool egm = preset.value().robot.interface == RobotInterface::egm;
   if (egm && !o.egm_port) {
     std::fprintf(stderr,
                  "contour-cell: %s: robot.interface: egm needs --egm-port N, the PC's EGM port "
@@ -98,8 +99,8 @@ int run(int argc, char** argv) {
   }
   CellSetup setup;
   setup.surface = sc.surface;
-  setup.tool = *tool.params;
-  setup.preset = *preset.params;
+  setup.tool = tool.value();
+  setup.preset = preset.value();
   setup.seed = sc.seed;
   setup.duration_s = sc.duration_s;
   setup.planned_end = sc.planned_end_or_default();
@@ -115,30 +116,31 @@ int run(int argc, char** argv) {
   setup.periodic_sensor_updates = o.clock == ClockKind::realtime;
   setup.log = o.quiet ? nullptr : stderr;
   auto created = Cell::create(setup);
-  if (const auto* e = std::get_if<Cell::CreateError>(&created)) {
-    if (e->bad_input) {
+  if (!created.ok()) {
+    const Cell::CreateError& e = created.error();
+    if (e.bad_input) {
       std::fprintf(stderr, "%s\ncontour-cell: the RAPID module %s does not load\n",
-                   e->message.c_str(), setup.robot_program.c_str());
+                   e.message.c_str(), setup.robot_program.c_str());
       return exit_bad_input;
     }
-    std::fprintf(stderr, "contour-cell: %s\n", e->message.c_str());
+    std::fprintf(stderr, "contour-cell: %s\n", e.message.c_str());
     return exit_failure;
   }
-  Cell& cell = *std::get<0>(created);
+  Cell& cell = *created.value();
   auto listening = RobotServer::listen(o.port);
-  if (const auto* e = std::get_if<std::string>(&listening)) {
-    std::fprintf(stderr, "contour-cell: %s\n", e->c_str());
+  if (!listening.ok()) {
+    std::fprintf(stderr, "contour-cell: %s\n", listening.error().c_str());
     return exit_failure;
   }
-  RobotServer& server = *std::get<0>(listening);
+  RobotServer& server = *listening.value();
   std::unique_ptr<EgmEndpoint> egm_udp;
   if (egm) {
     auto opened = EgmEndpoint::open(*o.egm_port);
-    if (const auto* e = std::get_if<std::string>(&opened)) {
-      std::fprintf(stderr, "contour-cell: %s\n", e->c_str());
+    if (!opened.ok()) {
+      std::fprintf(stderr, "contour-cell: %s\n", opened.error().c_str());
       return exit_failure;
     }
-    egm_udp = std::move(std::get<0>(opened));
+    egm_udp = opened.take();
   }
   cell.settle();
   std::fprintf(stderr,
@@ -214,9 +216,8 @@ int run(int argc, char** argv) {
   if (!o.result.empty()) {
     const RunResult verdict{result.reason, setup.planned_end, cell.far_edge(), cell.t_s(),
                             cell.run_truth()};
-    std::string error;
-    if (!write_run_result(o.result, verdict, error)) {
-      std::fprintf(stderr, "contour-cell: %s\n", error.c_str());
+    if (const contourd::util::Status written = write_run_result(o.result, verdict); !written.ok()) {
+      std::fprintf(stderr, "contour-cell: %s\n", written.error().c_str());
       return exit_failure;
     }
   }

@@ -45,8 +45,8 @@ std::string usage() {
          "2 bad arguments, scenario, preset or tool file; 1 any other failure.\n";
 }
 
-std::variant<Options, std::string> parse_options(int argc, const char* const* argv,
-                                                 const std::string& default_preset_dir) {
+util::Result<Options> parse_options(int argc, const char* const* argv,
+                                    const std::string& default_preset_dir) {
   Options o;
   o.preset_dir = default_preset_dir;
   bool have_port = false;
@@ -70,7 +70,7 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
                arg == "--result" || arg == "--preset-dir" || arg == "--port" || arg == "--clock" ||
                arg == "--preset" || arg == "--accept-timeout-s" || arg == "--robot-program" ||
                arg == "--egm-port" || arg == "--pc-address") {
-      if (!value(v) || v.empty()) return std::string(arg) + " needs a value";
+      if (!value(v) || v.empty()) return util::fail(std::string(arg) + " needs a value");
       if (arg == "--scenario") {
         o.scenario = v;
       } else if (arg == "--sysfs-dir") {
@@ -89,14 +89,14 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
         unsigned port = 0;
         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), port);
         if (ec != std::errc{} || end != v.data() + v.size() || port == 0 || port > 65535) {
-          return "--egm-port: '" + v + "' is not a port number (1 to 65535)";
+          return util::fail("--egm-port: '" + v + "' is not a port number (1 to 65535)");
         }
         o.egm_port = static_cast<std::uint16_t>(port);
       } else if (arg == "--port") {
         unsigned port = 0;
         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), port);
         if (ec != std::errc{} || end != v.data() + v.size() || port > 65535) {
-          return "--port: '" + v + "' is not a port number (0 to 65535)";
+          return util::fail("--port: '" + v + "' is not a port number (0 to 65535)");
         }
         o.port = static_cast<std::uint16_t>(port);
         have_port = true;
@@ -106,30 +106,32 @@ std::variant<Options, std::string> parse_options(int argc, const char* const* ar
         } else if (v == "realtime") {
           o.clock = ClockKind::realtime;
         } else {
-          return "--clock: '" + v + "' is not allowed; allowed: lockstep, realtime";
+          return util::fail("--clock: '" + v + "' is not allowed; allowed: lockstep, realtime");
         }
       } else if (arg == "--preset") {
         o.preset = preset_from_string(v);
-        if (!o.preset) return "--preset: '" + v + "' is not allowed; allowed: paper, fast, egm";
+        if (!o.preset) {
+          return util::fail("--preset: '" + v + "' is not allowed; allowed: paper, fast, egm");
+        }
       } else {
         double s = 0.0;
         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), s);
         if (ec != std::errc{} || end != v.data() + v.size() || !(s > 0.0) || s > 3600.0) {
-          return "--accept-timeout-s: '" + v +
-                 "' is not a number of seconds (more than 0, up to 3600)";
+          return util::fail("--accept-timeout-s: '" + v +
+                            "' is not a number of seconds (more than 0, up to 3600)");
         }
         o.accept_timeout_s = s;
       }
     } else {
-      return "unknown argument '" + std::string(arg) + "' (see --help)";
+      return util::fail("unknown argument '" + std::string(arg) + "' (see --help)");
     }
   }
   if (o.help || o.print_calibration) return o;
-  if (o.scenario.empty()) return std::string("--scenario is required (see --help)");
+  if (o.scenario.empty()) return util::fail("--scenario is required (see --help)");
   if (o.describe_scenario) return o;
-  if (o.sysfs_dir.empty()) return std::string("--sysfs-dir is required (see --help)");
-  if (!have_port) return std::string("--port is required (see --help)");
-  if (o.truth.empty()) return std::string("--truth is required (see --help)");
+  if (o.sysfs_dir.empty()) return util::fail("--sysfs-dir is required (see --help)");
+  if (!have_port) return util::fail("--port is required (see --help)");
+  if (o.truth.empty()) return util::fail("--truth is required (see --help)");
   return o;
 }
 

@@ -3,9 +3,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <variant>
 
 #include "clocks.hpp"
+#include "contourd/util/result.hpp"
 #include "scenario.hpp"
 
 namespace contourd::cell {
@@ -30,8 +30,8 @@ struct Options {
 };
 
 /// The options, or one message saying what is wrong.
-std::variant<Options, std::string> parse_options(int argc, const char* const* argv,
-                                                 const std::string& default_preset_dir);
+util::Result<Options> parse_options(int argc, const char* const* argv,
+                                    const std::string& default_preset_dir);
 
 /// The --help text.
 std::string usage();

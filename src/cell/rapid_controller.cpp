@@ -34,11 +34,11 @@ RapidController::RapidController(const ControllerSetup& setup, MotionModel& moti
 
 RapidController::~RapidController() { engine_->stop(); }
 
-RapidController::LoadResult RapidController::load(const ControllerSetup& setup, MotionModel& motion,
-                                                  ProgramOutput& output,
-                                                  std::function<double()> now_s) {
+util::Result<std::unique_ptr<RapidController>> RapidController::load(
+    const ControllerSetup& setup, MotionModel& motion, ProgramOutput& output,
+    std::function<double()> now_s) {
   const std::optional<std::string> source = read_module(setup.module_path);
-  if (!source) return setup.module_path + ": cannot read the RAPID module";
+  if (!source) return util::fail(setup.module_path + ": cannot read the RAPID module");
   std::unique_ptr<RapidController> c(new RapidController(setup, motion, output, std::move(now_s)));
   add_socket_routines(*c->engine_, c->world_);
   add_motion_routines(*c->engine_, c->world_);
@@ -48,7 +48,7 @@ RapidController::LoadResult RapidController::load(const ControllerSetup& setup, 
   if (!problems.empty()) {
     std::string text;
     for (const rapid::Diagnostic& d : problems) text += (text.empty() ? "" : "\n") + d.str();
-    return text;
+    return util::fail(std::move(text));
   }
   return c;
 }

@@ -9,10 +9,10 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "contourd/cell/rapid/engine.hpp"
+#include "contourd/util/result.hpp"
 #include "rapid_world.hpp"
 
 namespace contourd::cell {
@@ -35,9 +35,10 @@ class RapidController final : public rapid::Host {
  public:
   /// The module loaded and checked, or every problem as "file:line:column: message" lines (the
   /// caller exits 2: bad input).
-  using LoadResult = std::variant<std::unique_ptr<RapidController>, std::string>;
-  static LoadResult load(const ControllerSetup& setup, MotionModel& motion, ProgramOutput& output,
-                         std::function<double()> now_s);
+  static util::Result<std::unique_ptr<RapidController>> load(const ControllerSetup& setup,
+                                                             MotionModel& motion,
+                                                             ProgramOutput& output,
+                                                             std::function<double()> now_s);
   ~RapidController() override;
 
   /// The robot server the program's sockets use; before start().

@@ -22,22 +22,22 @@ int to_poll_ms(double seconds) {
 
 }  // namespace
 
-RobotServer::ListenResult RobotServer::listen(std::uint16_t port) {
+util::Result<std::unique_ptr<RobotServer>> RobotServer::listen(std::uint16_t port) {
   std::unique_ptr<RobotServer> s(new RobotServer());
   s->listener_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (s->listener_ < 0)
-    return std::string("cannot create the robot socket: ") + std::strerror(errno);
+  if (s->listener_ < 0) {
+    return util::fail(std::string("cannot create the robot socket: ") + std::strerror(errno));
+  }
   const int one = 1;
   ::setsockopt(s->listener_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(port);
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::bind(s->listener_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    return "cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + std::strerror(errno);
-  }
-  if (::listen(s->listener_, 1) != 0) {
-    return "cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + std::strerror(errno);
+  if (::bind(s->listener_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+      ::listen(s->listener_, 1) != 0) {
+    return util::fail("cannot listen on 127.0.0.1:" + std::to_string(port) + ": " +
+                      std::strerror(errno));
   }
   socklen_t len = sizeof addr;
   ::getsockname(s->listener_, reinterpret_cast<sockaddr*>(&addr), &len);

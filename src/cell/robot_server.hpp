@@ -7,17 +7,16 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <variant>
 
 #include "contourd/protocol/frames.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::cell {
 
 class RobotServer {
  public:
-  using ListenResult = std::variant<std::unique_ptr<RobotServer>, std::string>;
   /// Listens on 127.0.0.1:`port` (0: a free port, see port()).
-  static ListenResult listen(std::uint16_t port);
+  static util::Result<std::unique_ptr<RobotServer>> listen(std::uint16_t port);
   ~RobotServer();
   RobotServer(const RobotServer&) = delete;
   RobotServer& operator=(const RobotServer&) = delete;

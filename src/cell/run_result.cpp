@@ -48,20 +48,16 @@ std::string to_json(const RunResult& r) {
          ",\n  \"max_plate_angle_deg\": " + number(t.plate_angle_max_deg) + "\n}\n";
 }
 
-bool write_run_result(const std::string& path, const RunResult& r, std::string& error) {
+util::Status write_run_result(const std::string& path, const RunResult& r) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) {
-    error = "cannot open the result file " + path + ": " + std::strerror(errno);
-    return false;
+    return util::fail("cannot open the result file " + path + ": " + std::strerror(errno));
   }
   const std::string text = to_json(r);
   const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) {
-    error = "writing the result file " + path + " failed";
-    return false;
-  }
-  return true;
+  if (!written || !closed) return util::fail("writing the result file " + path + " failed");
+  return {};
 }
 
 }  // namespace contourd::cell

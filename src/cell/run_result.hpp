@@ -7,6 +7,7 @@
 
 #include "contourd/cell/sim/run_end.hpp"
 #include "contourd/cell/sim/step_truth.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::cell {
 
@@ -19,7 +20,7 @@ struct RunResult {
 };
 
 std::string to_json(const RunResult& r);
-/// Writes to_json(r) to `path`; false (with `error` set) when it could not be written.
-bool write_run_result(const std::string& path, const RunResult& r, std::string& error);
+/// Writes to_json(r) to `path`; fails when it could not be written.
+util::Status write_run_result(const std::string& path, const RunResult& r);
 
 }  // namespace contourd::cell

@@ -232,14 +232,10 @@ std::string Scenario::robot_program_path() const {
   return robot_program.empty() ? std::string() : beside(source_path, robot_program);
 }
 
-ScenarioLoad load_scenario(const std::string& path) {
+util::Result<Scenario> load_scenario(const std::string& path) {
   yaml::Diagnostics diag(path);
-  ScenarioLoad result;
   const auto doc = yaml::load_map_file(path, diag, "keys (surface, operator, mode, ...)");
-  if (!doc) {
-    result.errors = yaml::format_errors(diag.take_sorted());
-    return result;
-  }
+  if (!doc) return util::fail(yaml::format_errors(diag.take_sorted()));
   MapReader root = MapReader::root(*doc, diag);
   Scenario sc;
   sc.source_path = path;
@@ -266,14 +262,10 @@ ScenarioLoad load_scenario(const std::string& path) {
                    (wants_programmed ? "programmed" : "joystick") + ", got " + to_string(op->type));
     }
   }
-  if (!diag.empty()) {
-    result.errors = yaml::format_errors(diag.take_sorted());
-    return result;
-  }
+  if (!diag.empty()) return util::fail(yaml::format_errors(diag.take_sorted()));
   sc.surface = *surface;
   sc.op = *op;
-  result.scenario = std::move(sc);
-  return result;
+  return sc;
 }
 
 const char* to_string(PresetName p) {

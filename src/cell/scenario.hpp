@@ -12,6 +12,7 @@
 
 #include "contourd/cell/sim/run_end.hpp"
 #include "contourd/cell/sim/surface.hpp"
+#include "contourd/util/result.hpp"
 #include "contourd/vocabulary/control_mode.hpp"
 #include "contourd/vocabulary/joystick_script_point.hpp"
 
@@ -52,12 +53,8 @@ struct Scenario {
   std::string robot_program_path() const;
 };
 
-struct ScenarioLoad {
-  std::optional<Scenario> scenario;
-  std::string errors;  ///< one "file:line:column: key: message" per line when not loaded
-};
-
-ScenarioLoad load_scenario(const std::string& path);
+/// The scenario, or every error found, one "file:line:column: key: message" per line.
+util::Result<Scenario> load_scenario(const std::string& path);
 
 const char* to_string(PresetName p);
 const char* to_string(OperatorType t);

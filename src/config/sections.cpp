@@ -78,9 +78,6 @@ constexpr std::array<Choice<TestAxis>, 4> test_axis_choices{{
 
 constexpr double max_angle_deg = 90.0;  // beyond a right angle the plate geometry is meaningless
 constexpr double max_link_timeout_s = 60.0;
-constexpr long long max_sdl_axis = 31;
-constexpr long long max_sdl_button = 63;
-constexpr long long max_iio_channel = 255;
 constexpr double max_rotate_size_mb = 1000000.0;  // 1 TB per file: beyond it, a typo
 constexpr long long max_keep_files = 10000;
 
@@ -260,13 +257,14 @@ void read_joystick(MapReader& top, io::SdlJoystickOptions& j) {
   Diagnostics& diag = m.diagnostics();
   const Field source = m.choice("source", j.source, Need::optional, joystick_choices);
   m.text("device", j.device, Need::optional);
-  const Field axis_x = m.integer("axis_x", j.axis_x, Need::optional, 0, max_sdl_axis);
-  const Field axis_y = m.integer("axis_y", j.axis_y, Need::optional, 0, max_sdl_axis);
+  const Field axis_x = m.integer("axis_x", j.axis_x, Need::optional, 0, io::max_sdl_control_index);
+  const Field axis_y = m.integer("axis_y", j.axis_y, Need::optional, 0, io::max_sdl_control_index);
   m.flag("invert_x", j.invert_x, Need::optional);
   m.flag("invert_y", j.invert_y, Need::optional);
   const Field enable =
-      m.integer("enable_button", j.enable_button, Need::optional, 0, max_sdl_button);
-  const Field reset = m.integer("reset_button", j.reset_button, Need::optional, 0, max_sdl_button);
+      m.integer("enable_button", j.enable_button, Need::optional, 0, io::max_sdl_control_index);
+  const Field reset =
+      m.integer("reset_button", j.reset_button, Need::optional, 0, io::max_sdl_control_index);
   if (axis_x.valid && axis_y.valid && j.axis_x == j.axis_y) {
     diag.add(axis_y.mark, axis_y.path,
              value_text(axis_y, j.axis_y) + " is the same as " + axis_x.path +
@@ -339,7 +337,7 @@ void read_calibration(const YAML::Node& node, const Field& field, std::string_vi
 Field read_channel(MapReader& channels, std::string_view name, std::string_view unit,
                    io::IioChannelOptions& c) {
   MapReader m = channels.child(name, Need::required);
-  const Field index = m.integer("index", c.index, Need::required, 0, max_iio_channel);
+  const Field index = m.integer("index", c.index, Need::required, 0, io::max_iio_channel);
   Field calibration;
   if (auto node = m.node("calibration", Need::required, calibration)) {
     read_calibration(*node, calibration, unit, m.diagnostics(), c.calibration);
@@ -430,7 +428,7 @@ void read_sync(MapReader& top, const Reference& period, SyncConfig& s) {
   require_greater(m.diagnostics(), timeout, s.timeout_s, period);
   MapReader gpio = m.child("gpio", Need::optional);
   gpio.text("chip", s.gpio.chip, Need::optional);
-  gpio.integer("line", s.gpio.line, Need::optional, 0, 65535);
+  gpio.integer("line", s.gpio.line, Need::optional, 0, io::max_gpio_line);
   const Field min_interval =
       gpio.number("min_interval_s", s.gpio.min_interval_s, Need::optional, at_least(0.0, "s"));
   require_less(m.diagnostics(), min_interval, s.gpio.min_interval_s, period);
@@ -457,45 +455,31 @@ void read_telemetry(MapReader& top, TelemetryConfig& t) {
 }
 
 /// "host:port": host an IPv4 literal, "localhost" or a bracketed IPv6 literal ("[::1]:8080").
-bool parse_listen(std::string_view text, HmiConfig& h, std::string& why) {
+/// Fills `h` and returns nullptr, or returns what is wrong with `text`.
+const char* parse_listen(std::string_view text, HmiConfig& h) {
   const std::size_t colon = text.rfind(':');
-  if (colon == std::string_view::npos || colon + 1 == text.size()) {
-    why = "has no port";
-    return false;
-  }
+  if (colon == std::string_view::npos || colon + 1 == text.size()) return "has no port";
   std::string_view host = text.substr(0, colon);
   const std::string_view port = text.substr(colon + 1);
   int p = 0;
   for (const char c : port) {
-    if (c < '0' || c > '9' || p > 65535) {
-      why = "the port is not a number from 0 to 65535";
-      return false;
-    }
+    if (c < '0' || c > '9' || p > 65535) return "the port is not a number from 0 to 65535";
     p = p * 10 + (c - '0');
   }
-  if (p > 65535) {
-    why = "the port is beyond 65535";
-    return false;
-  }
+  if (p > 65535) return "the port is beyond 65535";
   if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
     host = host.substr(1, host.size() - 2);
     boost::system::error_code ec;
     boost::asio::ip::make_address_v6(std::string(host), ec);
-    if (ec) {
-      why = "the host in brackets is not an IPv6 address";
-      return false;
-    }
+    if (ec) return "the host in brackets is not an IPv6 address";
   } else if (host != "localhost") {
     boost::system::error_code ec;
     boost::asio::ip::make_address_v4(std::string(host), ec);
-    if (ec) {
-      why = "the host is not an IPv4 address or localhost (IPv6: in brackets, [::1]:8080)";
-      return false;
-    }
+    if (ec) return "the host is not an IPv4 address or localhost (IPv6: in brackets, [::1]:8080)";
   }
   h.address = host == "localhost" ? "127.0.0.1" : std::string(host);
   h.port = p;
-  return true;
+  return nullptr;
 }
 
 void read_hmi(MapReader& top, HmiConfig& h) {
@@ -503,10 +487,9 @@ void read_hmi(MapReader& top, HmiConfig& h) {
   std::string listen = h.address + ":" + std::to_string(h.port);
   const Field field = m.text("listen", listen, Need::optional, /*allow_empty=*/true);
   if (field.present && field.valid) {
-    std::string why;
     if (listen.empty()) {
       h.enabled = false;
-    } else if (!parse_listen(listen, h, why)) {
+    } else if (const char* why = parse_listen(listen, h)) {
       m.diagnostics().add(field.mark, field.path,
                           "'" + yaml::shorten(yaml::printable(listen)) + "': " + why +
                               "; allowed: \"\" (no HMI) or ADDRESS:PORT, e.g. 127.0.0.1:8080 "

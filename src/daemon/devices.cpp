@@ -15,10 +15,13 @@
 namespace contourd::daemon {
 namespace {
 
+/// The device, or nullptr with its error kept for the list.
 template <class Device>
-std::unique_ptr<Device> take(io::Opened<Device> opened, std::vector<std::string>& errors) {
-  if (!opened.ok()) errors.push_back(opened.error());
-  return opened.take();
+std::unique_ptr<Device> take(util::Result<std::unique_ptr<Device>> opened,
+                             std::vector<std::string>& errors) {
+  if (opened.ok()) return opened.take();
+  errors.push_back(opened.error());
+  return nullptr;
 }
 
 // The pump thread opens the device asynchronously; give it a moment before calling it missing.
@@ -78,7 +81,7 @@ DeviceSet open_devices(const config::Config& cfg) {
 
   io::SdlJoystickOptions joystick = cfg.joystick;
   joystick.poll_period_ns = joystick_pump_period_ns(cfg);
-  io::Opened<io::SdlJoystick> js = io::SdlJoystick::open(joystick);
+  util::Result<std::unique_ptr<io::SdlJoystick>> js = io::SdlJoystick::open(joystick);
   if (!js.ok()) {
     d.errors.push_back(js.error());
   } else if (std::unique_ptr<io::SdlJoystick> stick = js.take();

@@ -26,28 +26,22 @@ std::string read_holder(int fd) {
 
 }  // namespace
 
-std::optional<InstanceLock> InstanceLock::acquire(const std::string& path,
-                                                  const std::string& config_path,
-                                                  std::string& error) {
+util::Result<InstanceLock> InstanceLock::acquire(const std::string& path,
+                                                 const std::string& config_path) {
   const std::string where = "service.lock_file " + path + ": ";
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    error = where + "cannot create " + dir.string() + ": " + ec.message();
-    return std::nullopt;
-  }
+  if (ec) return util::fail(where + "cannot create " + dir.string() + ": " + ec.message());
   int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   // Another user's lock file (the service's, for someone starting one by hand): a read-only
   // descriptor still takes part in flock, so the running daemon can be named.
   const bool read_only = fd < 0 && errno == EACCES;
   if (read_only) fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
-  if (fd < 0) {
-    error = where + "cannot open: " + std::strerror(errno);
-    return std::nullopt;
-  }
+  if (fd < 0) return util::fail(where + "cannot open: " + std::strerror(errno));
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int e = errno;
+    std::string error;
     if (e == EWOULDBLOCK) {
       const std::string holder = read_holder(fd);
       error = "another contourd is running on this cell (" +
@@ -59,13 +53,12 @@ std::optional<InstanceLock> InstanceLock::acquire(const std::string& path,
       error = where + "cannot lock: " + std::strerror(e);
     }
     ::close(fd);
-    return std::nullopt;
+    return util::fail(std::move(error));
   }
   if (read_only) {
-    error = where + "cannot open for writing: " + std::strerror(EACCES) +
-            " (it belongs to another user; no contourd holds it now)";
     ::close(fd);
-    return std::nullopt;
+    return util::fail(where + "cannot open for writing: " + std::strerror(EACCES) +
+                      " (it belongs to another user; no contourd holds it now)");
   }
   char started[32] = "?";
   const std::time_t now = std::time(nullptr);
@@ -77,9 +70,9 @@ std::optional<InstanceLock> InstanceLock::acquire(const std::string& path,
                            std::filesystem::absolute(config_path, ec).string() +
                            "\nworking directory " + cwd + "\nsince " + started + "\n";
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, text.data(), text.size(), 0) < 0) {
-    error = where + "cannot write: " + std::strerror(errno);
+    std::string error = where + "cannot write: " + std::strerror(errno);
     ::close(fd);
-    return std::nullopt;
+    return util::fail(std::move(error));
   }
   return InstanceLock(fd);
 }

@@ -51,12 +51,13 @@ int run(const daemon::Options& opt) {
   // One daemon per cell: before any device is opened, so that the second one touches nothing.
   std::optional<daemon::InstanceLock> instance_lock;
   if (!cfg.service.lock_file.empty()) {
-    std::string error;
-    instance_lock = daemon::InstanceLock::acquire(cfg.service.lock_file, opt.config_path, error);
-    if (!instance_lock) {
-      spdlog::error("{}", error);
+    util::Result<daemon::InstanceLock> lock =
+        daemon::InstanceLock::acquire(cfg.service.lock_file, opt.config_path);
+    if (!lock.ok()) {
+      spdlog::error("{}", lock.error());
       return daemon::exit_fatal;
     }
+    instance_lock = lock.take();
   }
 
   daemon::DeviceSet dev = daemon::open_devices(cfg);
@@ -69,30 +70,31 @@ int run(const daemon::Options& opt) {
   // The HMI's token first: a bad token file stops the start before any thread runs.
   std::string hmi_token;
   if (cfg.hmi.enabled && !cfg.hmi.token_file.empty()) {
-    try {
-      hmi_token = hmi::read_token_file(cfg.hmi.token_file);
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
+    util::Result<std::string> token = hmi::read_token_file(cfg.hmi.token_file);
+    if (!token.ok()) {
+      spdlog::error("{}", token.error());
       return daemon::exit_fatal;
     }
+    hmi_token = token.take();
   }
 
   runtime::TelemetryChannel telemetry(cfg.telemetry.queue_capacity);
   hmi::Feed hmi_feed;  // fed by the logger thread, read by the HMI's
   hmi::SettingsBoard hmi_settings(cfg.control);
-  std::unique_ptr<runtime::TelemetryWriter> writer;
-  try {
-    writer = std::make_unique<runtime::TelemetryWriter>(
-        telemetry, cfg.telemetry.csv_path,
-        runtime::TelemetryWriter::idle_sleep_for(cfg.telemetry.queue_capacity, cfg.cycle.period_s),
-        &hmi_feed,
-        runtime::TelemetryRotation{.size_mb = cfg.telemetry.rotate_size_mb,
-                                   .keep_files = cfg.telemetry.keep_files,
-                                   .at_start = cfg.telemetry.rotate_at_start});
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
+  util::Result<std::unique_ptr<runtime::TelemetryWriter>> opened_writer =
+      runtime::TelemetryWriter::open(
+          telemetry, cfg.telemetry.csv_path,
+          runtime::TelemetryWriter::idle_sleep_for(cfg.telemetry.queue_capacity,
+                                                   cfg.cycle.period_s),
+          &hmi_feed,
+          runtime::TelemetryRotation{.size_mb = cfg.telemetry.rotate_size_mb,
+                                     .keep_files = cfg.telemetry.keep_files,
+                                     .at_start = cfg.telemetry.rotate_at_start});
+  if (!opened_writer.ok()) {
+    spdlog::error("{}", opened_writer.error());
     return daemon::exit_fatal;
   }
+  const std::unique_ptr<runtime::TelemetryWriter> writer = opened_writer.take();
 
   runtime::CycleInputs inputs;
   runtime::Cycle cycle(cfg, dev.for_cycle(), telemetry, inputs, opt.dry_run);
@@ -111,12 +113,13 @@ int run(const daemon::Options& opt) {
     o.period_ms = cfg.cycle.period_s * 1e3;
     // Long enough for a few cycles plus the logger's wake-up (100 ms at most).
     o.action_timeout_s = std::max(3.0, 5 * cfg.cycle.period_s + 0.5);
-    try {
-      hmi_server = std::make_unique<hmi::Server>(o, hmi_feed, hmi_settings, hmi_actions);
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
+    util::Result<std::unique_ptr<hmi::Server>> started =
+        hmi::Server::start(o, hmi_feed, hmi_settings, hmi_actions);
+    if (!started.ok()) {
+      spdlog::error("{}", started.error());
       return daemon::exit_fatal;
     }
+    hmi_server = started.take();
     spdlog::info("HMI at {} ({})", hmi_server->url(),
                  hmi_token.empty() ? "read-only: no hmi.token_file"
                                    : "actions need the token of " + cfg.hmi.token_file);
@@ -126,14 +129,18 @@ int run(const daemon::Options& opt) {
   // before the cycle thread turns real-time, so that its thread keeps normal priority.
   std::unique_ptr<daemon::ServiceNotifier> notifier;
   {
-    std::string warning;
-    std::optional<daemon::NotifySocket> socket = daemon::NotifySocket::from_environment(warning);
-    if (!warning.empty()) spdlog::warn("{}", warning);
+    util::Result<std::optional<daemon::NotifySocket>> from_env =
+        daemon::NotifySocket::from_environment();
+    if (!from_env.ok()) spdlog::warn("{}", from_env.error());
+    std::optional<daemon::NotifySocket> socket =
+        from_env.ok() ? from_env.take() : std::optional<daemon::NotifySocket>();
     if (socket) {
       daemon::NotifierOptions o;
       o.period_s = cfg.cycle.period_s;
-      o.watchdog = daemon::watchdog_interval_from_environment(warning);
-      if (!warning.empty()) spdlog::warn("{}", warning);
+      const util::Result<std::optional<std::chrono::microseconds>> watchdog =
+          daemon::watchdog_interval_from_environment();
+      if (!watchdog.ok()) spdlog::warn("{}", watchdog.error());
+      o.watchdog = watchdog.ok() ? watchdog.value() : std::nullopt;
       o.waiting_for = dev.sync->name();
       const std::string address = socket->address();
       notifier = std::make_unique<daemon::ServiceNotifier>(std::move(*socket), cycle.progress(), o);
@@ -178,13 +185,13 @@ int run(const daemon::Options& opt) {
 int main(int argc, char** argv) {
   // The human log goes to stderr (the journal under systemd); stdout is for --check-config etc.
   spdlog::set_default_logger(spdlog::stderr_color_mt("contourd"));
-  std::string error;
-  const auto opt = daemon::parse_options(argc, argv, error);
-  if (!opt) {
-    std::fprintf(stderr, "contourd: %s\n%s", error.c_str(), daemon::usage_text());
+  const util::Result<daemon::Options> parsed = daemon::parse_options(argc, argv);
+  if (!parsed.ok()) {
+    std::fprintf(stderr, "contourd: %s\n%s", parsed.error().c_str(), daemon::usage_text());
     return daemon::exit_fatal;
   }
-  switch (opt->action) {
+  const daemon::Options& opt = parsed.value();
+  switch (opt.action) {
     case daemon::Action::help:
       std::fputs(daemon::usage_text(), stdout);
       return daemon::exit_ok;
@@ -192,17 +199,17 @@ int main(int argc, char** argv) {
       std::printf("contourd %s (protocol v1)\n", CONTOURD_VERSION);
       return daemon::exit_ok;
     case daemon::Action::check_config: {
-      const config::LoadResult r = config::load_file(opt->config_path);
+      const config::LoadResult r = config::load_file(opt.config_path);
       if (!r.ok()) {
         std::fprintf(stderr, "%s\n", r.message().c_str());
         return daemon::exit_invalid_config;
       }
-      std::printf("%s: valid\n", opt->config_path.c_str());
+      std::printf("%s: valid\n", opt.config_path.c_str());
       return daemon::exit_ok;
     }
     case daemon::Action::run:
       try {
-        return run(*opt);
+        return run(opt);
       } catch (const std::exception& e) {
         spdlog::error("fatal: {}", e.what());
         return daemon::exit_fatal;

@@ -34,9 +34,10 @@ const char* usage_text() {
          "line).\n";
 }
 
-std::optional<Options> parse_options(int argc, char** argv, std::string& error) {
+util::Result<Options> parse_options(int argc, char** argv) {
   Options o;
   bool have_action = false;
+  std::string error;
   auto set_action = [&](Action a) {
     if (have_action && o.action != a) {
       error = "choose one of --config, --check-config, --version, --help";
@@ -57,28 +58,21 @@ std::optional<Options> parse_options(int argc, char** argv, std::string& error) 
       return true;
     };
     if (arg == "--config") {
-      if (!set_action(Action::run) || !value(o.config_path)) return std::nullopt;
+      if (!set_action(Action::run) || !value(o.config_path)) return util::fail(error);
     } else if (arg == "--check-config") {
-      if (!set_action(Action::check_config) || !value(o.config_path)) return std::nullopt;
+      if (!set_action(Action::check_config) || !value(o.config_path)) return util::fail(error);
     } else if (arg == "--dry-run") {
       o.dry_run = true;
     } else if (arg == "--version") {
-      if (!set_action(Action::version)) return std::nullopt;
+      if (!set_action(Action::version)) return util::fail(error);
     } else if (arg == "--help" || arg == "-h") {
-      if (!set_action(Action::help)) return std::nullopt;
+      if (!set_action(Action::help)) return util::fail(error);
     } else {
-      error = "unknown argument '" + std::string(arg) + "'";
-      return std::nullopt;
+      return util::fail("unknown argument '" + std::string(arg) + "'");
     }
   }
-  if (!have_action) {
-    error = "missing --config FILE";
-    return std::nullopt;
-  }
-  if (o.dry_run && o.action != Action::run) {
-    error = "--dry-run goes with --config";
-    return std::nullopt;
-  }
+  if (!have_action) return util::fail("missing --config FILE");
+  if (o.dry_run && o.action != Action::run) return util::fail("--dry-run goes with --config");
   return o;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // contourd's command line.
-#include <optional>
 #include <string>
+
+#include "contourd/util/result.hpp"
 
 namespace contourd::daemon {
 
@@ -13,8 +14,8 @@ struct Options {
   bool dry_run = false;
 };
 
-/// Parses argv; on a usage error returns nullopt and sets `error`.
-std::optional<Options> parse_options(int argc, char** argv, std::string& error);
+/// Parses argv, or says what is wrong with it.
+util::Result<Options> parse_options(int argc, char** argv);
 
 const char* usage_text();
 

@@ -8,25 +8,25 @@
 
 namespace contourd::daemon {
 
-std::optional<NotifySocket> NotifySocket::from_environment(std::string& warning) {
+util::Result<std::optional<NotifySocket>> NotifySocket::from_environment() {
   const char* env = std::getenv("NOTIFY_SOCKET");
-  if (env == nullptr || *env == '\0') return std::nullopt;
-  std::string error;
-  std::optional<NotifySocket> s = open(env, error);
-  if (!s) warning = "NOTIFY_SOCKET=" + std::string(env) + ": " + error + "; not notifying systemd";
-  return s;
+  if (env == nullptr || *env == '\0') return std::optional<NotifySocket>();
+  util::Result<NotifySocket> s = open(env);
+  if (!s.ok()) {
+    return util::fail("NOTIFY_SOCKET=" + std::string(env) + ": " + s.error() +
+                      "; not notifying systemd");
+  }
+  return std::optional<NotifySocket>(s.take());
 }
 
-std::optional<NotifySocket> NotifySocket::open(std::string_view address, std::string& error) {
+util::Result<NotifySocket> NotifySocket::open(std::string_view address) {
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   if (address.empty() || (address[0] != '/' && address[0] != '@')) {
-    error = "not an absolute path or an @abstract name";
-    return std::nullopt;
+    return util::fail("not an absolute path or an @abstract name");
   }
   if (address.size() >= sizeof addr.sun_path) {
-    error = "longer than " + std::to_string(sizeof addr.sun_path - 1) + " characters";
-    return std::nullopt;
+    return util::fail("longer than " + std::to_string(sizeof addr.sun_path - 1) + " characters");
   }
   std::memcpy(addr.sun_path, address.data(), address.size());
   if (address[0] == '@') addr.sun_path[0] = '\0';  // the abstract namespace
@@ -34,10 +34,7 @@ std::optional<NotifySocket> NotifySocket::open(std::string_view address, std::st
   const auto len = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + address.size() +
                                           (address[0] == '/' ? 1 : 0));
   const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (fd < 0) {
-    error = std::string("socket: ") + std::strerror(errno);
-    return std::nullopt;
-  }
+  if (fd < 0) return util::fail(std::string("socket: ") + std::strerror(errno));
   return NotifySocket(fd, addr, len, std::string(address));
 }
 
@@ -68,27 +65,26 @@ bool NotifySocket::send(std::string_view message) const {
   return n == static_cast<ssize_t>(message.size());
 }
 
-std::optional<std::chrono::microseconds> watchdog_interval_from_environment(std::string& warning) {
+util::Result<std::optional<std::chrono::microseconds>> watchdog_interval_from_environment() {
+  using Interval = std::optional<std::chrono::microseconds>;
   const char* usec = std::getenv("WATCHDOG_USEC");
-  if (usec == nullptr || *usec == '\0') return std::nullopt;
+  if (usec == nullptr || *usec == '\0') return Interval();
   if (const char* pid = std::getenv("WATCHDOG_PID"); pid != nullptr && *pid != '\0') {
     char* end = nullptr;
     const long long p = std::strtoll(pid, &end, 10);
     if (end == pid || *end != '\0') {
-      warning = "WATCHDOG_PID=" + std::string(pid) + " is not a process id; no watchdog";
-      return std::nullopt;
+      return util::fail("WATCHDOG_PID=" + std::string(pid) + " is not a process id; no watchdog");
     }
-    if (p != static_cast<long long>(::getpid())) return std::nullopt;  // meant for another
+    if (p != static_cast<long long>(::getpid())) return Interval();  // meant for another
   }
   char* end = nullptr;
   errno = 0;
   const unsigned long long us = std::strtoull(usec, &end, 10);
   if (end == usec || *end != '\0' || errno != 0 || us == 0 || usec[0] == '-') {
-    warning = "WATCHDOG_USEC=" + std::string(usec) +
-              " is not a positive number of microseconds; no watchdog";
-    return std::nullopt;
+    return util::fail("WATCHDOG_USEC=" + std::string(usec) +
+                      " is not a positive number of microseconds; no watchdog");
   }
-  return std::chrono::microseconds(static_cast<std::int64_t>(us));
+  return Interval(std::chrono::microseconds(static_cast<std::int64_t>(us)));
 }
 
 }  // namespace contourd::daemon

@@ -11,15 +11,17 @@
 #include <sys/socket.h>
 #include <sys/un.h>
 
+#include "contourd/util/result.hpp"
+
 namespace contourd::daemon {
 
 class NotifySocket {
  public:
-  /// The socket $NOTIFY_SOCKET names; nullopt when it is unset (not started by systemd) or
-  /// unusable, in which case `warning` says why.
-  static std::optional<NotifySocket> from_environment(std::string& warning);
-  /// A socket at `address` ("/path" or "@abstract"); nullopt with `error` when it is malformed.
-  static std::optional<NotifySocket> open(std::string_view address, std::string& error);
+  /// The socket $NOTIFY_SOCKET names; nullopt when it is unset (not started by systemd). Fails
+  /// when it is unusable: the daemon warns and runs without notifying.
+  static util::Result<std::optional<NotifySocket>> from_environment();
+  /// A socket at `address` ("/path" or "@abstract"); fails when it is malformed.
+  static util::Result<NotifySocket> open(std::string_view address);
 
   NotifySocket(NotifySocket&& other) noexcept;
   NotifySocket& operator=(NotifySocket&& other) noexcept;
@@ -42,7 +44,8 @@ class NotifySocket {
 };
 
 /// The watchdog interval systemd asks for ($WATCHDOG_USEC, for this process if $WATCHDOG_PID
-/// is set); nullopt when there is none. A malformed value sets `warning`.
-std::optional<std::chrono::microseconds> watchdog_interval_from_environment(std::string& warning);
+/// is set); nullopt when there is none. Fails on a malformed value: the daemon warns and runs
+/// without a watchdog.
+util::Result<std::optional<std::chrono::microseconds>> watchdog_interval_from_environment();
 
 }  // namespace contourd::daemon

@@ -5,7 +5,6 @@
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/address.hpp>
 #include <chrono>
-#include <stdexcept>
 
 #include "http_session.hpp"
 #include "messages.hpp"
@@ -83,32 +82,48 @@ void Server::Impl::close_all() {
   }
 }
 
-Server::Server(const ServerOptions& options, Feed& feed, SettingsBoard& settings,
-               ActionTarget& actions)
-    : impl_(std::make_unique<Impl>(options, feed, settings, actions)) {
-  const std::string where = "hmi.listen " + options.address + ":" + std::to_string(options.port);
-  boost::system::error_code ec;
-  const net::ip::address address = net::ip::make_address(options.address, ec);
-  if (ec) throw std::runtime_error(where + ": not an IP address");
-  const tcp::endpoint endpoint(address, options.port);
-  Impl& s = *impl_;
-  if (s.acceptor.open(endpoint.protocol(), ec) ||
-      s.acceptor.set_option(net::socket_base::reuse_address(true), ec) ||
-      s.acceptor.bind(endpoint, ec) ||
-      s.acceptor.listen(net::socket_base::max_listen_connections, ec)) {
-    throw std::runtime_error(where + ": cannot listen: " + ec.message());
+util::Result<std::unique_ptr<Server>> Server::start(const ServerOptions& options, Feed& feed,
+                                                    SettingsBoard& settings,
+                                                    ActionTarget& actions) {
+  std::unique_ptr<Server> server(new Server(options, feed, settings, actions));
+  if (const util::Status listening = server->listen(); !listening.ok()) {
+    return util::fail(listening.error());
   }
-  s.bound_port = s.acceptor.local_endpoint(ec).port();
+  Impl& s = *server->impl_;
   s.start_accepting();
   s.on_tick();
   s.thread = std::thread([&s] {
     pthread_setname_np(pthread_self(), "contourd-hmi");
     s.io.run();
   });
+  return server;
+}
+
+Server::Server(const ServerOptions& options, Feed& feed, SettingsBoard& settings,
+               ActionTarget& actions)
+    : impl_(std::make_unique<Impl>(options, feed, settings, actions)) {}
+
+util::Status Server::listen() {
+  Impl& s = *impl_;
+  const std::string where =
+      "hmi.listen " + s.options.address + ":" + std::to_string(s.options.port);
+  boost::system::error_code ec;
+  const net::ip::address address = net::ip::make_address(s.options.address, ec);
+  if (ec) return util::fail(where + ": not an IP address");
+  const tcp::endpoint endpoint(address, s.options.port);
+  if (s.acceptor.open(endpoint.protocol(), ec) ||
+      s.acceptor.set_option(net::socket_base::reuse_address(true), ec) ||
+      s.acceptor.bind(endpoint, ec) ||
+      s.acceptor.listen(net::socket_base::max_listen_connections, ec)) {
+    return util::fail(where + ": cannot listen: " + ec.message());
+  }
+  s.bound_port = s.acceptor.local_endpoint(ec).port();
+  return {};
 }
 
 Server::~Server() {
   Impl& s = *impl_;
+  if (!s.thread.joinable()) return;  // it never listened: no thread, no connection
   try {
     net::dispatch(s.io, [&s] { s.close_all(); });
     // Sessions still closing get a moment; then the loop stops regardless.

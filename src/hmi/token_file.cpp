@@ -3,16 +3,15 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <stdexcept>
 
 #include "contourd/hmi/server.hpp"
 
 namespace contourd::hmi {
 
-std::string read_token_file(const std::string& path) {
+util::Result<std::string> read_token_file(const std::string& path) {
   const std::string where = "hmi.token_file " + path;
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(where + ": cannot read: " + std::strerror(errno));
+  if (!in) return util::fail(where + ": cannot read: " + std::strerror(errno));
   std::string line;
   std::getline(in, line);
   const std::size_t first = line.find_first_not_of(" \t\r");
@@ -22,9 +21,9 @@ std::string read_token_file(const std::string& path) {
   // Short tokens are guessed; 16 characters is the least that is not (the action rate is
   // limited too, but only across the whole server).
   if (token.size() < 16) {
-    throw std::runtime_error(where +
-                             ": the first line must hold the token, 16 characters or "
-                             "more (e.g. `head -c 24 /dev/urandom | base64`)");
+    return util::fail(where +
+                      ": the first line must hold the token, 16 characters or more (e.g. `head -c "
+                      "24 /dev/urandom | base64`)");
   }
   return token;
 }

@@ -49,26 +49,20 @@ std::uint32_t load_le_u32(const std::byte* p) {
          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
 }
 
-/// "" when `s` is a usable timeout, else the message for `key`.
-std::string check_positive_seconds(double s, const char* key) {
+/// Whether `s` is a usable timeout for `key`.
+util::Status check_positive_seconds(double s, const char* key) {
   if (s > 0.0 && std::isfinite(s)) return {};
-  return std::string(key) + ": " + std::to_string(s) +
-         " s; allowed: a finite number of seconds > 0";
+  return util::fail(std::string(key) + ": " + std::to_string(s) +
+                    " s; allowed: a finite number of seconds > 0");
 }
 
-/// The robot's endpoint, or "" and `error` set. Name resolution has no time bound, so it happens
-/// once, here, before the cycle starts.
-tcp::endpoint resolve_once(const RobotLinkOptions& c, std::string& error) {
+/// The robot's endpoint. Name resolution has no time bound, so it happens once, here, before the
+/// cycle starts.
+util::Result<tcp::endpoint> resolve_once(const RobotLinkOptions& c) {
   const char* allowed =
       "allowed: a numeric IPv4/IPv6 address or a host name resolvable at start-up";
-  if (c.host.empty()) {
-    error = std::string("robot.host: empty; ") + allowed;
-    return {};
-  }
-  if (c.port == 0) {
-    error = "robot.port: 0; allowed: 1..65535";
-    return {};
-  }
+  if (c.host.empty()) return util::fail(std::string("robot.host: empty; ") + allowed);
+  if (c.port == 0) return util::fail("robot.port: 0; allowed: 1..65535");
   boost::system::error_code ec;
   const asio::ip::address address = asio::ip::make_address(c.host, ec);
   if (!ec) return tcp::endpoint(address, c.port);
@@ -77,9 +71,8 @@ tcp::endpoint resolve_once(const RobotLinkOptions& c, std::string& error) {
   const auto results =
       resolver.resolve(c.host, std::to_string(c.port), tcp::resolver::numeric_service, ec);
   if (ec || results.empty()) {
-    error = "robot.host '" + c.host + "': cannot resolve (" +
-            (ec ? ec.message() : std::string("no address")) + "); " + allowed;
-    return {};
+    return util::fail("robot.host '" + c.host + "': cannot resolve (" +
+                      (ec ? ec.message() : std::string("no address")) + "); " + allowed);
   }
   for (const auto& entry : results) {
     if (entry.endpoint().address().is_v4()) return entry.endpoint();  // the robot speaks IPv4
@@ -578,19 +571,19 @@ struct AsioRobotLink::Impl {  // NOLINT(clang-analyzer-optin.performance.Padding
   }
 };
 
-Opened<AsioRobotLink> AsioRobotLink::open(const RobotLinkOptions& options) {
-  std::string error;
-  const tcp::endpoint endpoint = resolve_once(options, error);
-  if (!error.empty()) return Opened<AsioRobotLink>::failure(std::move(error));
+util::Result<std::unique_ptr<AsioRobotLink>> AsioRobotLink::open(const RobotLinkOptions& options) {
+  const util::Result<tcp::endpoint> endpoint = resolve_once(options);
+  if (!endpoint.ok()) return util::fail(endpoint.error());
   for (const auto& [seconds, key] :
        {std::pair{options.connect_timeout_s, "robot.connect_timeout_s"},
         std::pair{options.io_timeout_s, "robot.io_timeout_s"},
         std::pair{options.reconnect_backoff_max_s, "robot.reconnect_backoff_max_s"}}) {
-    error = check_positive_seconds(seconds, key);
-    if (!error.empty()) return Opened<AsioRobotLink>::failure(std::move(error));
+    if (const util::Status s = check_positive_seconds(seconds, key); !s.ok()) {
+      return util::fail(s.error());
+    }
   }
-  return Opened<AsioRobotLink>::device(
-      std::unique_ptr<AsioRobotLink>(new AsioRobotLink(std::make_unique<Impl>(options, endpoint))));
+  return std::unique_ptr<AsioRobotLink>(
+      new AsioRobotLink(std::make_unique<Impl>(options, endpoint.value())));
 }
 
 AsioRobotLink::AsioRobotLink(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -62,35 +62,36 @@ void format_endpoint(const sockaddr_storage& a, char* out, std::size_t size) {
   }
 }
 
-std::string check_options(const EgmLinkOptions& o) {
+util::Status check_options(const EgmLinkOptions& o) {
   if (o.host.empty()) {
-    return "robot.host: empty; allowed: a numeric IPv4/IPv6 address or a host name resolvable "
-           "at start-up";
+    return util::fail(
+        "robot.host: empty; allowed: a numeric IPv4/IPv6 address or a host name resolvable at "
+        "start-up");
   }
   if (!(o.timeout_s > 0.0) || !std::isfinite(o.timeout_s)) {
-    return "robot.egm.timeout_s: " + std::to_string(o.timeout_s) +
-           " s; allowed: a finite number of seconds > 0";
+    return util::fail("robot.egm.timeout_s: " + std::to_string(o.timeout_s) +
+                      " s; allowed: a finite number of seconds > 0");
   }
-  if (o.max_seqno_gap < 1) return "robot.egm.max_seqno_gap: 0; allowed: 1 or more";
+  if (o.max_seqno_gap < 1) return util::fail("robot.egm.max_seqno_gap: 0; allowed: 1 or more");
   if (!(o.max_tracking_error_mm > 0.0) || !std::isfinite(o.max_tracking_error_mm)) {
-    return "robot.egm.max_tracking_error_mm: " + std::to_string(o.max_tracking_error_mm) +
-           "; allowed: a finite number of mm > 0";
+    return util::fail(
+        "robot.egm.max_tracking_error_mm: " + std::to_string(o.max_tracking_error_mm) +
+        "; allowed: a finite number of mm > 0");
   }
   return {};
 }
 
-/// The robot's address, IPv4 preferred, or "" and `error` set. Once, at start-up: name
-/// resolution has no time bound.
-bool resolve_robot(const std::string& host, sockaddr_storage& out, std::string& error) {
+/// The robot's address, IPv4 preferred. Once, at start-up: name resolution has no time bound.
+util::Result<sockaddr_storage> resolve_robot(const std::string& host) {
   addrinfo hints{};
   hints.ai_socktype = SOCK_DGRAM;
   hints.ai_flags = AI_ADDRCONFIG;
   addrinfo* found = nullptr;
   const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
   if (rc != 0 || found == nullptr) {
-    error = "robot.host '" + host + "': cannot resolve (" + gai_strerror(rc) +
-            "); allowed: a numeric IPv4/IPv6 address or a host name resolvable at start-up";
-    return false;
+    return util::fail(
+        "robot.host '" + host + "': cannot resolve (" + gai_strerror(rc) +
+        "); allowed: a numeric IPv4/IPv6 address or a host name resolvable at start-up");
   }
   const addrinfo* pick = found;
   for (const addrinfo* a = found; a != nullptr; a = a->ai_next) {
@@ -99,10 +100,10 @@ bool resolve_robot(const std::string& host, sockaddr_storage& out, std::string& 
       break;
     }
   }
-  std::memset(&out, 0, sizeof out);
+  sockaddr_storage out{};
   std::memcpy(&out, pick->ai_addr, pick->ai_addrlen);
   freeaddrinfo(found);
-  return true;
+  return out;
 }
 
 }  // namespace
@@ -277,21 +278,20 @@ struct EgmRobotLink::Impl {
   }
 };
 
-Opened<EgmRobotLink> EgmRobotLink::open(const EgmLinkOptions& options,
-                                        const EgmTargetModel& model) {
-  if (std::string e = check_options(options); !e.empty()) {
-    return Opened<EgmRobotLink>::failure(std::move(e));
+util::Result<std::unique_ptr<EgmRobotLink>> EgmRobotLink::open(const EgmLinkOptions& options,
+                                                               const EgmTargetModel& model) {
+  if (const util::Status checked = check_options(options); !checked.ok()) {
+    return util::fail(checked.error());
   }
+  const util::Result<sockaddr_storage> robot = resolve_robot(options.host);
+  if (!robot.ok()) return util::fail(robot.error());
   auto impl = std::make_unique<Impl>(options, model);
-  std::string error;
-  if (!resolve_robot(options.host, impl->robot, error)) {
-    return Opened<EgmRobotLink>::failure(std::move(error));
-  }
+  impl->robot = robot.value();
   const int family = impl->robot.ss_family;
   impl->fd = ::socket(family, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (impl->fd < 0) {
-    return Opened<EgmRobotLink>::failure(std::string("robot.egm: cannot open a UDP socket: ") +
-                                         strerrordesc_np(errno));
+    return util::fail(std::string("robot.egm: cannot open a UDP socket: ") +
+                      strerrordesc_np(errno));
   }
   sockaddr_storage local{};
   socklen_t local_len = 0;
@@ -309,11 +309,10 @@ Opened<EgmRobotLink> EgmRobotLink::open(const EgmLinkOptions& options,
     local_len = sizeof(sockaddr_in6);
   }
   if (::bind(impl->fd, reinterpret_cast<sockaddr*>(&local), local_len) != 0) {
-    return Opened<EgmRobotLink>::failure(
-        "robot.egm.port: cannot listen on UDP port " + std::to_string(options.port) + ": " +
-        strerrordesc_np(errno) +
-        "; allowed: a free port 1..65535 (the UdpUc device's remote "
-        "port in the controller's SIO.cfg)");
+    return util::fail("robot.egm.port: cannot listen on UDP port " + std::to_string(options.port) +
+                      ": " + strerrordesc_np(errno) +
+                      "; allowed: a free port 1..65535 (the UdpUc device's remote "
+                      "port in the controller's SIO.cfg)");
   }
   socklen_t len = sizeof local;
   ::getsockname(impl->fd, reinterpret_cast<sockaddr*>(&local), &len);
@@ -322,8 +321,7 @@ Opened<EgmRobotLink> EgmRobotLink::open(const EgmLinkOptions& options,
   enable_receive_timestamps(impl->fd);  // without stamps, messages carry their read time
   impl->timeout_ns = seconds_ns(options.timeout_s);
   impl->opened_ns = util::monotonic_now_ns();
-  return Opened<EgmRobotLink>::device(
-      std::unique_ptr<EgmRobotLink>(new EgmRobotLink(std::move(impl))));
+  return std::unique_ptr<EgmRobotLink>(new EgmRobotLink(std::move(impl)));
 }
 
 EgmRobotLink::EgmRobotLink(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -64,14 +64,18 @@ util::Nanos sync_min_edge_interval_ns(double min_interval_s, double period_s) {
   return util::seconds_to_ns(min_interval_s > 0.0 ? min_interval_s : period_s / 2.0);
 }
 
-Opened<GpiodSync> GpiodSync::open(const GpioSyncOptions& config, double period_s) {
-  using Result = Opened<GpiodSync>;
+util::Result<std::unique_ptr<GpiodSync>> GpiodSync::open(const GpioSyncOptions& config,
+                                                         double period_s) {
+  if (config.line > max_gpio_line) {
+    return util::fail("sync.gpio.line: " + std::to_string(config.line) + "; allowed: 0 .. " +
+                      std::to_string(max_gpio_line));
+  }
   const std::string chip_text = "GPIO chip '" + config.chip + "'";
   gpiod_chip* chip = gpiod_chip_open_lookup(config.chip.c_str());
   if (chip == nullptr) {
-    return Result::failure("sync.gpio.chip: cannot open " + chip_text + ": " + errno_text(errno) +
-                           " (expected a chip name like gpiochip0, a path like /dev/gpiochip0, a "
-                           "label or a number)");
+    return util::fail("sync.gpio.chip: cannot open " + chip_text + ": " + errno_text(errno) +
+                      " (expected a chip name like gpiochip0, a path like /dev/gpiochip0, a "
+                      "label or a number)");
   }
   gpiod_line* line = gpiod_chip_get_line(chip, config.line);
   if (line == nullptr) {
@@ -79,22 +83,21 @@ Opened<GpiodSync> GpiodSync::open(const GpioSyncOptions& config, double period_s
     const unsigned lines = gpiod_chip_num_lines(chip);
     gpiod_chip_close(chip);
     if (config.line >= lines) {
-      return Result::failure("sync.gpio.line: " + chip_text + " has no line " +
-                             std::to_string(config.line) + " (it has " + std::to_string(lines) +
-                             " lines, 0.." + std::to_string(lines - 1) + ")");
+      return util::fail("sync.gpio.line: " + chip_text + " has no line " +
+                        std::to_string(config.line) + " (it has " + std::to_string(lines) +
+                        " lines, 0.." + std::to_string(lines - 1) + ")");
     }
-    return Result::failure("sync.gpio.line: " + chip_text + " line " + std::to_string(config.line) +
-                           ": " + errno_text(err));
+    return util::fail("sync.gpio.line: " + chip_text + " line " + std::to_string(config.line) +
+                      ": " + errno_text(err));
   }
   if (gpiod_line_request_rising_edge_events(line, consumer) != 0) {
     const int err = errno;
     gpiod_chip_close(chip);
-    return Result::failure("sync.gpio: cannot request rising-edge events on " + chip_text +
-                           " line " + std::to_string(config.line) + " as \"" + consumer +
-                           "\": " + errno_text(err));
+    return util::fail("sync.gpio: cannot request rising-edge events on " + chip_text + " line " +
+                      std::to_string(config.line) + " as \"" + consumer + "\": " + errno_text(err));
   }
-  return Result::device(std::unique_ptr<GpiodSync>(
-      new GpiodSync(chip, line, sync_min_edge_interval_ns(config.min_interval_s, period_s))));
+  return std::unique_ptr<GpiodSync>(
+      new GpiodSync(chip, line, sync_min_edge_interval_ns(config.min_interval_s, period_s)));
 }
 
 GpiodSync::GpiodSync(gpiod_chip* chip, gpiod_line* line, util::Nanos min_interval_ns)

@@ -14,7 +14,6 @@
 #include <optional>
 #include <system_error>
 #include <utility>
-#include <variant>
 #include <vector>
 
 namespace contourd::io {
@@ -81,17 +80,17 @@ bool all_digits(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-/// iio:deviceN entries under the root, by N. Error text when the root cannot be listed.
-std::variant<std::vector<std::pair<unsigned long, std::string>>, std::string> list_devices(
+/// iio:deviceN entries under the root, by N.
+util::Result<std::vector<std::pair<unsigned long, std::string>>> list_devices(
     const std::string& root) {
   std::error_code ec;
   fs::directory_iterator it(root, ec);
-  if (ec) return "sensors.sysfs_root: " + root + ": " + ec.message();
+  if (ec) return util::fail("sensors.sysfs_root: " + root + ": " + ec.message());
   std::vector<std::pair<unsigned long, std::string>> devices;
   const std::string prefix = "iio:device";
   // increment(ec), not a range-for: its operator++ would throw on a read error.
   for (; it != fs::directory_iterator(); it.increment(ec)) {
-    if (ec) return "sensors.sysfs_root: " + root + ": " + ec.message();
+    if (ec) return util::fail("sensors.sysfs_root: " + root + ": " + ec.message());
     const fs::directory_entry& entry = *it;
     const std::string name = entry.path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
@@ -107,53 +106,45 @@ std::variant<std::vector<std::pair<unsigned long, std::string>>, std::string> li
 }
 
 /// The device directory chosen by `device`: an index N, or the content of its `name` file.
-/// Returns false with `error` set when there is no such device (or more than one by that name).
-bool find_device(const IioSensorOptions& config, std::string& path, std::string& error) {
+/// Fails when there is no such device (or more than one by that name).
+util::Result<std::string> find_device(const IioSensorOptions& config) {
   const std::string& root = config.sysfs_root;
   if (all_digits(config.device)) {
-    path = root + "/iio:device" + config.device;
+    std::string path = root + "/iio:device" + config.device;
     std::error_code ec;
-    if (fs::is_directory(path, ec)) return true;
+    if (fs::is_directory(path, ec)) return path;
     const std::string why =
         ec ? ec.message() : (fs::exists(path) ? "not a directory" : errno_text(ENOENT));
-    error = "sensors.device: no IIO device " + config.device + ": " + path + ": " + why;
-    return false;
+    return util::fail("sensors.device: no IIO device " + config.device + ": " + path + ": " + why);
   }
 
-  auto listed = list_devices(root);
-  if (auto* list_error = std::get_if<std::string>(&listed)) {
-    error = *list_error;
-    return false;
-  }
+  const auto listed = list_devices(root);
+  if (!listed.ok()) return util::fail(listed.error());
   std::vector<std::string> matches;
   std::string found;
-  for (const auto& [n, dir] : std::get<0>(listed)) {
+  for (const auto& [n, dir] : listed.value()) {
     const auto name = read_small_file(root + "/" + dir + "/name");
     if (!found.empty()) found += ", ";
     found += name ? dir + " '" + strip_newline(*name) + "'" : dir + " (no name file)";
     if (name && strip_newline(*name) == config.device) matches.push_back(dir);
   }
-  if (matches.size() == 1) {
-    path = root + "/" + matches[0];
-    return true;
-  }
+  if (matches.size() == 1) return root + "/" + matches[0];
   if (matches.empty()) {
-    error = "sensors.device: no IIO device named '" + config.device + "' under " + root +
-            " (found: " + (found.empty() ? "none" : found) + ")";
-    return false;
+    return util::fail("sensors.device: no IIO device named '" + config.device + "' under " + root +
+                      " (found: " + (found.empty() ? "none" : found) + ")");
   }
   std::string which;
   for (const std::string& m : matches) which += (which.empty() ? "" : ", ") + m;
-  error = "sensors.device: " + std::to_string(matches.size()) + " IIO devices named '" +
-          config.device + "' under " + root + " (" + which + "); choose one by its index";
-  return false;
+  return util::fail("sensors.device: " + std::to_string(matches.size()) + " IIO devices named '" +
+                    config.device + "' under " + root + " (" + which +
+                    "); choose one by its index");
 }
 
 /// A per-channel attribute (in_voltageK_<attr>) overrides the device-wide one (in_voltage_<attr>).
-/// nullopt when neither exists; error text when one exists but is unreadable or not a number.
-std::variant<std::optional<double>, std::string> read_channel_attribute(
-    const std::string& device_path, const std::string& key, unsigned index, const char* attr,
-    const char* expected) {
+/// nullopt when neither exists; fails when one exists but is unreadable or not a number.
+util::Result<std::optional<double>> read_channel_attribute(const std::string& device_path,
+                                                           const std::string& key, unsigned index,
+                                                           const char* attr, const char* expected) {
   const std::string candidates[2] = {
       device_path + "/in_voltage" + std::to_string(index) + "_" + attr,
       device_path + "/in_voltage_" + attr};
@@ -161,59 +152,63 @@ std::variant<std::optional<double>, std::string> read_channel_attribute(
     const auto text = read_small_file(path);
     if (!text) {
       if (errno == ENOENT) continue;
-      return key + ": " + path + ": " + errno_text(errno);
+      return util::fail(key + ": " + path + ": " + errno_text(errno));
     }
     const auto value = parse_number(strip_newline(*text));
     if (!value) {
-      return key + ": " + path + ": '" + strip_newline(*text) + "' is not a number (expected " +
-             expected + ")";
+      return util::fail(key + ": " + path + ": '" + strip_newline(*text) +
+                        "' is not a number (expected " + expected + ")");
     }
     return std::optional<double>(*value);
   }
   return std::optional<double>();
 }
 
-std::variant<IioChannel, std::string> open_channel(int dir_fd, const std::string& device_path,
-                                                   const char* name,
-                                                   const IioChannelOptions& config) {
+util::Result<IioChannel> open_channel(int dir_fd, const std::string& device_path, const char* name,
+                                      const IioChannelOptions& config) {
   const std::string key = std::string("sensors.channels.") + name;
+  if (config.index > max_iio_channel) {
+    return util::fail(key + ".index: " + std::to_string(config.index) + "; allowed: 0 .. " +
+                      std::to_string(max_iio_channel));
+  }
   IioChannel ch;
   ch.index = config.index;
   std::snprintf(ch.raw_name.data(), ch.raw_name.size(), "in_voltage%u_raw", config.index);
   ch.raw_path = device_path + "/" + ch.raw_name.data();
 
   const int fd = ::openat(dir_fd, ch.raw_name.data(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return key + ": " + ch.raw_path + ": " + errno_text(errno);
+  if (fd < 0) return util::fail(key + ": " + ch.raw_path + ": " + errno_text(errno));
   char probe[32];
   const ssize_t n = ::read(fd, probe, sizeof probe);
   const int read_errno = errno;
   ::close(fd);
-  if (n < 0) return key + ": " + ch.raw_path + ": " + errno_text(read_errno);
+  if (n < 0) return util::fail(key + ": " + ch.raw_path + ": " + errno_text(read_errno));
 
-  auto scale = read_channel_attribute(device_path, key, config.index, "scale",
-                                      "millivolts per count, e.g. 0.805664062");
-  if (auto* error = std::get_if<std::string>(&scale)) return *error;
-  const auto& scale_value = std::get<0>(scale);
+  const auto scale = read_channel_attribute(device_path, key, config.index, "scale",
+                                            "millivolts per count, e.g. 0.805664062");
+  if (!scale.ok()) return util::fail(scale.error());
+  const std::optional<double>& scale_value = scale.value();
   if (!scale_value) {
-    return key + ": " + device_path + ": neither in_voltage" + std::to_string(config.index) +
-           "_scale nor in_voltage_scale exists (one is required: millivolts per count)";
+    return util::fail(key + ": " + device_path + ": neither in_voltage" +
+                      std::to_string(config.index) +
+                      "_scale nor in_voltage_scale exists (one is required: millivolts per count)");
   }
   if (!(*scale_value > 0.0)) {
-    return key + ": " + device_path + ": scale " + format_number(*scale_value) +
-           " mV per count is not positive";
+    return util::fail(key + ": " + device_path + ": scale " + format_number(*scale_value) +
+                      " mV per count is not positive");
   }
   ch.scale_mV = *scale_value;
 
-  auto offset = read_channel_attribute(device_path, key, config.index, "offset",
-                                       "counts added to raw, e.g. 0 or -512");
-  if (auto* error = std::get_if<std::string>(&offset)) return *error;
-  ch.offset_counts = std::get<0>(offset).value_or(0.0);
+  const auto offset = read_channel_attribute(device_path, key, config.index, "offset",
+                                             "counts added to raw, e.g. 0 or -512");
+  if (!offset.ok()) return util::fail(offset.error());
+  ch.offset_counts = offset.value().value_or(0.0);
 
   const IioCalibrationPoint& p0 = config.calibration[0];
   const IioCalibrationPoint& p1 = config.calibration[1];
   if (!(p1.mV != p0.mV)) {
-    return key + ".calibration: both points are at " + format_number(p0.mV) +
-           " mV; two different millivolt values are needed for a linear map";
+    return util::fail(key + ".calibration: both points are at " + format_number(p0.mV) +
+                      " mV; two different millivolt values are needed for a linear map");
   }
   ch.cal_mV0 = p0.mV;
   ch.cal_value0 = p0.value;
@@ -233,16 +228,13 @@ IioFileAccess resolve_access(IioFileAccess wanted, int dir_fd) {
 
 }  // namespace
 
-Opened<IioToolSensors> IioToolSensors::open(const IioSensorOptions& config) {
-  using Result = Opened<IioToolSensors>;
-  std::string device_path;
-  std::string error;
-  if (!find_device(config, device_path, error)) return Result::failure(std::move(error));
+util::Result<std::unique_ptr<IioToolSensors>> IioToolSensors::open(const IioSensorOptions& config) {
+  util::Result<std::string> found = find_device(config);
+  if (!found.ok()) return util::fail(found.error());
+  std::string device_path = found.take();
 
   const int dir_fd = ::open(device_path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd < 0) {
-    return Result::failure("sensors.device: " + device_path + ": " + errno_text(errno));
-  }
+  if (dir_fd < 0) return util::fail("sensors.device: " + device_path + ": " + errno_text(errno));
 
   const std::pair<const char*, const IioChannelOptions*> wanted[3] = {
       {channel_name(SensorChannel::dz), &config.dz},
@@ -258,24 +250,25 @@ Opened<IioToolSensors> IioToolSensors::open(const IioSensorOptions& config) {
   };
   const IioFileAccess access = resolve_access(config.file_access, dir_fd);
   for (std::size_t i = 0; i < 3; ++i) {
-    auto ch = open_channel(dir_fd, device_path, wanted[i].first, *wanted[i].second);
-    if (auto* channel_error = std::get_if<std::string>(&ch)) {
+    util::Result<IioChannel> ch =
+        open_channel(dir_fd, device_path, wanted[i].first, *wanted[i].second);
+    if (!ch.ok()) {
       close_all();
-      return Result::failure(std::move(*channel_error));
+      return util::fail(ch.error());
     }
-    channels[i] = std::get<IioChannel>(std::move(ch));
+    channels[i] = ch.take();
     if (access == IioFileAccess::pread) {
       raw_fds[i] = ::openat(dir_fd, channels[i].raw_name.data(), O_RDONLY | O_CLOEXEC);
       if (raw_fds[i] < 0) {
         const std::string message = std::string("sensors.channels.") + wanted[i].first + ": " +
                                     channels[i].raw_path + ": " + errno_text(errno);
         close_all();
-        return Result::failure(message);
+        return util::fail(message);
       }
     }
   }
-  return Result::device(std::unique_ptr<IioToolSensors>(
-      new IioToolSensors(std::move(device_path), dir_fd, std::move(channels), access, raw_fds)));
+  return std::unique_ptr<IioToolSensors>(
+      new IioToolSensors(std::move(device_path), dir_fd, std::move(channels), access, raw_fds));
 }
 
 IioToolSensors::IioToolSensors(std::string device_path, int dir_fd,

@@ -10,8 +10,8 @@
 #include <cstddef>
 #include <span>
 #include <sstream>
-#include <stdexcept>
 
+#include "contourd/util/result.hpp"
 #include "contourd/vocabulary/joystick_script_point.hpp"
 
 namespace contourd::io {
@@ -22,29 +22,31 @@ struct JoystickScriptSample {
   bool enable = false;
 };
 
-/// Throws std::invalid_argument naming the first bad point ("joystick.script[2]: ...") and what is
-/// allowed: finite times >= 0 that never decrease, deflections in [-1, 1].
-inline void validate_joystick_script(std::span<const vocabulary::JoystickScriptPoint> script) {
+/// Fails naming the first bad point ("joystick.script[2]: ...") and what is allowed: finite times
+/// >= 0 that never decrease, deflections in [-1, 1].
+inline util::Status validate_joystick_script(
+    std::span<const vocabulary::JoystickScriptPoint> script) {
   for (std::size_t i = 0; i < script.size(); ++i) {
     const vocabulary::JoystickScriptPoint& p = script[i];
     std::ostringstream what;
     what << "joystick.script[" << i << "]: ";
     if (!std::isfinite(p.t_s) || p.t_s < 0.0) {
       what << "t_s = " << p.t_s << "; allowed: a finite time >= 0 s";
-      throw std::invalid_argument(what.str());
+      return util::fail(what.str());
     }
     if (i > 0 && p.t_s < script[i - 1].t_s) {
       what << "t_s = " << p.t_s << " is before the previous point's " << script[i - 1].t_s
            << "; times must not decrease";
-      throw std::invalid_argument(what.str());
+      return util::fail(what.str());
     }
     for (const auto& [key, value] : {std::pair{"jx", p.jx}, std::pair{"jy", p.jy}}) {
       if (!(value >= -1.0 && value <= 1.0)) {  // also rejects NaN
         what << key << " = " << value << "; allowed: -1 .. 1";
-        throw std::invalid_argument(what.str());
+        return util::fail(what.str());
       }
     }
   }
+  return {};
 }
 
 /// The stick at script time `t_s` (seconds since the script started). `script` must have passed

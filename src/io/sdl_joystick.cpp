@@ -14,7 +14,6 @@
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <optional>
 #include <stdexcept>
 #include <string_view>
 #include <thread>
@@ -28,7 +27,6 @@
 namespace contourd::io {
 namespace {
 
-constexpr int max_control_index = 255;  // SDL numbers axes and buttons with 8 bits
 /// The script time before the first begin_cycle(): the stick is neutral and released.
 constexpr util::Nanos script_not_started = std::numeric_limits<util::Nanos>::min();
 /// How long read() sleeps between looks at the pump's newest state.
@@ -69,51 +67,55 @@ struct DeviceSelection {
   }
 };
 
-void check_index(const char* key, int value) {
-  if (value < 0 || value > max_control_index) {
-    throw std::invalid_argument(std::string("joystick.") + key + " = " + std::to_string(value) +
-                                "; allowed: 0 .. " + std::to_string(max_control_index));
-  }
+util::Status check_index(const char* key, int value) {
+  if (value >= 0 && value <= max_sdl_control_index) return {};
+  return util::fail(std::string("joystick.") + key + " = " + std::to_string(value) +
+                    "; allowed: 0 .. " + std::to_string(max_sdl_control_index));
 }
 
-DeviceSelection validate(const SdlJoystickOptions& c) {
-  check_index("axis_x", c.axis_x);
-  check_index("axis_y", c.axis_y);
-  check_index("enable_button", c.enable_button);
-  check_index("reset_button", c.reset_button);
+/// The options checked, and the device they choose.
+util::Result<DeviceSelection> select_device(const SdlJoystickOptions& c) {
+  for (const auto& [key, value] :
+       {std::pair{"axis_x", c.axis_x}, std::pair{"axis_y", c.axis_y},
+        std::pair{"enable_button", c.enable_button}, std::pair{"reset_button", c.reset_button}}) {
+    if (const util::Status s = check_index(key, value); !s.ok()) return util::fail(s.error());
+  }
   if (c.axis_x == c.axis_y) {
-    throw std::invalid_argument("joystick.axis_x and joystick.axis_y are both " +
-                                std::to_string(c.axis_x) + "; they must be different axes");
+    return util::fail("joystick.axis_x and joystick.axis_y are both " + std::to_string(c.axis_x) +
+                      "; they must be different axes");
   }
   if (c.enable_button == c.reset_button) {
-    throw std::invalid_argument("joystick.enable_button and joystick.reset_button are both " +
-                                std::to_string(c.enable_button) +
-                                "; they must be different buttons");
+    return util::fail("joystick.enable_button and joystick.reset_button are both " +
+                      std::to_string(c.enable_button) + "; they must be different buttons");
   }
+  if (c.poll_period_ns <= 0) return util::fail("joystick: poll period must be > 0 ns");
   DeviceSelection s;
   s.key = "joystick.device: '" + c.device + "'";
   if (c.source == JoystickSource::script) {
     if (c.script.empty()) {
-      throw std::invalid_argument(
+      return util::fail(
           "joystick.script: empty; joystick.source: script needs at least one [t_s, jx, jy, "
           "enable] point");
     }
-    validate_joystick_script(c.script);
+    if (const util::Status valid = validate_joystick_script(c.script); !valid.ok()) {
+      return util::fail(valid.error());
+    }
     s.by = DeviceSelection::By::exact_name;
     s.name = sdl_script_joystick_name;
     s.key = "joystick.source: script";
     return s;
   }
   if (c.device.empty()) {
-    throw std::invalid_argument(
+    return util::fail(
         "joystick.device: empty; allowed: an SDL device index (digits) or part of the device "
         "name");
   }
   if (std::all_of(c.device.begin(), c.device.end(),
                   [](char ch) { return ch >= '0' && ch <= '9'; })) {
-    if (c.device.size() > 4) {
-      throw std::invalid_argument("joystick.device: index " + c.device +
-                                  " is too large; allowed: 0 .. 9999");
+    const std::size_t max_digits = std::to_string(max_sdl_device_index).size();
+    if (c.device.size() > max_digits || std::stoi(c.device) > max_sdl_device_index) {
+      return util::fail("joystick.device: index " + c.device + " is too large; allowed: 0 .. " +
+                        std::to_string(max_sdl_device_index));
     }
     s.by = DeviceSelection::By::index;
     s.index = std::stoi(c.device);
@@ -165,13 +167,9 @@ struct SdlJoystick::Impl {
     util::Nanos ahead_script_time_ns = script_not_started;
   };
 
-  Impl(const SdlJoystickOptions& c, SdlJoystick::Clock clock_fn)
-      : config(c), selection(validate(c)), clock(std::move(clock_fn)) {
-    if (config.poll_period_ns <= 0) {
-      throw std::invalid_argument("joystick: poll period must be > 0 ns");
-    }
-    if (!clock) throw std::invalid_argument("joystick: no clock");
-  }
+  /// `c` has been checked and `s` chosen by select_device(); `clock_fn` is set.
+  Impl(const SdlJoystickOptions& c, DeviceSelection s, SdlJoystick::Clock clock_fn)
+      : config(c), selection(std::move(s)), clock(std::move(clock_fn)) {}
 
   // ---- configuration (immutable) ----
   const SdlJoystickOptions config;
@@ -199,7 +197,7 @@ struct SdlJoystick::Impl {
 
   // ---- pump thread only ----
   std::vector<Command> batch;
-  std::optional<SdlVirtualJoystick> script_device;
+  std::unique_ptr<SdlVirtualJoystick> script_device;
   SDL_Joystick* device = nullptr;
   SDL_JoystickID device_id = -1;
   std::uint32_t generation = 0;
@@ -209,7 +207,8 @@ struct SdlJoystick::Impl {
   util::Nanos run_step_ns = 0;  // between the last two fresh script times: the next is foreseen
   bool status_changed = false;
 
-  void start() {
+  /// Starts the pump thread and waits until it runs (or says why it could not).
+  util::Status start() {
     {
       std::lock_guard lock(mutex);
       running = true;
@@ -217,12 +216,11 @@ struct SdlJoystick::Impl {
     thread = std::thread([this] { run(); });
     std::unique_lock lock(mutex);
     done.wait(lock, [this] { return started || !running; });
-    if (!started) {
-      const std::string error = start_error;
-      lock.unlock();
-      thread.join();
-      throw std::runtime_error(error);
-    }
+    if (started) return {};
+    std::string error = start_error;
+    lock.unlock();
+    thread.join();
+    return util::fail(std::move(error));
   }
 
   void stop() {
@@ -257,24 +255,33 @@ struct SdlJoystick::Impl {
 
   void run() {
     become_normal_priority_thread();
-    if (!start_sdl()) {
+    if (const util::Status up = start_sdl(); !up.ok()) {
       std::lock_guard lock(mutex);
+      start_error = up.error();
       running = false;
       done.notify_all();
       return;
     }
+    util::Status ended;
     try {
-      iterate();  // SDL queued an added event for every device present at start-up
-      {
-        std::lock_guard lock(mutex);
-        started = true;
+      // SDL queued an added event for every device present at start-up: this opens it.
+      if (const util::Result<Played> first = iterate(); !first.ok()) {
+        ended = util::fail(first.error());
+      } else {
+        {
+          std::lock_guard lock(mutex);
+          started = true;
+        }
+        done.notify_all();
+        ended = loop();
       }
-      done.notify_all();
-      loop();
-    } catch (const std::exception& e) {
-      spdlog::critical("joystick: pump thread stopped: {}", e.what());
+    } catch (const std::exception& e) {  // the standard library's own (std::bad_alloc)
+      ended = util::fail(e.what());
+    }
+    if (!ended.ok()) {
+      spdlog::critical("joystick: pump thread stopped: {}", ended.error());
       std::lock_guard lock(mutex);
-      if (!started) start_error = std::string("joystick: ") + e.what();
+      if (!started) start_error = "joystick: " + ended.error();
     }
     shutdown_sdl();
     std::lock_guard lock(mutex);
@@ -282,14 +289,13 @@ struct SdlJoystick::Impl {
     done.notify_all();
   }
 
-  bool start_sdl() {
+  util::Status start_sdl() {
     // The daemon owns SIGINT/SIGTERM; no window exists, so "background" is the only state.
     SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
     SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
     if (SDL_Init(SDL_INIT_JOYSTICK) != 0) {
-      std::lock_guard lock(mutex);
-      start_error = std::string("joystick: SDL_Init(SDL_INIT_JOYSTICK) failed: ") + SDL_GetError();
-      return false;
+      return util::fail(std::string("joystick: SDL_Init(SDL_INIT_JOYSTICK) failed: ") +
+                        SDL_GetError());
     }
     // Only device events are used (values are polled): keep SDL from queueing the rest.
     for (Uint32 type : {SDL_JOYAXISMOTION, SDL_JOYBALLMOTION, SDL_JOYHATMOTION, SDL_JOYBUTTONDOWN,
@@ -297,18 +303,16 @@ struct SdlJoystick::Impl {
       SDL_EventState(type, SDL_IGNORE);
     }
     if (config.source == JoystickSource::script) {
-      try {
-        script_device.emplace(sdl_script_joystick_name,
-                              std::max({2, config.axis_x + 1, config.axis_y + 1}),
-                              std::max({2, config.enable_button + 1, config.reset_button + 1}));
-      } catch (const std::exception& e) {
+      util::Result<std::unique_ptr<SdlVirtualJoystick>> attached = SdlVirtualJoystick::attach(
+          sdl_script_joystick_name, std::max({2, config.axis_x + 1, config.axis_y + 1}),
+          std::max({2, config.enable_button + 1, config.reset_button + 1}));
+      if (!attached.ok()) {
         SDL_Quit();
-        std::lock_guard lock(mutex);
-        start_error = std::string("joystick.source: script: ") + e.what();
-        return false;
+        return util::fail("joystick.source: script: " + attached.error());
       }
+      script_device = attached.take();
     }
-    return true;
+    return {};
   }
 
   /// After this the cycle sees a disconnected joystick for good.
@@ -319,17 +323,20 @@ struct SdlJoystick::Impl {
     publish(clock(), script_not_started);
   }
 
-  void loop() {
+  /// Until stop(); fails when SDL or the script device does.
+  util::Status loop() {
     const auto period = std::chrono::nanoseconds(config.poll_period_ns);
     auto next = std::chrono::steady_clock::now() + period;
     for (;;) {
       {
         std::unique_lock lock(mutex);
         wake.wait_until(lock, next, [this] { return stop_requested || !queue.empty(); });
-        if (stop_requested) return;
+        if (stop_requested) return {};
       }
       const auto now = std::chrono::steady_clock::now();
-      const Played played = iterate();
+      const util::Result<Played> iterated = iterate();
+      if (!iterated.ok()) return util::fail(iterated.error());
+      const Played& played = iterated.value();
       if (script_device) {
         // steady_clock is CLOCK_MONOTONIC, the clock of util::monotonic_now_ns().
         next = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(
@@ -346,7 +353,7 @@ struct SdlJoystick::Impl {
     util::Nanos begun_ns = 0;
   };
 
-  Played iterate() {
+  util::Result<Played> iterate() {
     {
       std::lock_guard lock(mutex);
       batch.swap(queue);
@@ -367,13 +374,13 @@ struct SdlJoystick::Impl {
       run_step_ns = script_time - last_played_ns;
     }
     last_played_ns = script_time;
-    if (script_device) play_script(script_time);
+    util::Status s = script_device ? play_script(script_time) : util::Status{};
     SDL_JoystickUpdate();  // moves the virtual devices' values, detects real hot-plug
-    handle_device_events();
+    if (s.ok()) s = handle_device_events();
     Published p{capture(now), script_time, JoystickState{}, script_not_started};
-    if (script_device && script_time != script_not_started && run_step_ns > 0) {
+    if (s.ok() && script_device && script_time != script_not_started && run_step_ns > 0) {
       p.ahead_script_time_ns = script_time + run_step_ns;
-      play_script(p.ahead_script_time_ns);
+      s = play_script(p.ahead_script_time_ns);
       SDL_JoystickUpdate();
       p.ahead_state = capture(now);
     }
@@ -386,29 +393,33 @@ struct SdlJoystick::Impl {
       batch.clear();
       done.notify_all();
     }
+    if (!s.ok()) return util::fail(s.error());
     return played;
   }
 
-  void play_script(util::Nanos script_time) {
+  util::Status play_script(util::Nanos script_time) {
     const double t_s =
         script_time == script_not_started ? -1.0 : static_cast<double>(script_time) * 1e-9;
-    const JoystickScriptSample s = sample_joystick_script(config.script, t_s);
+    const JoystickScriptSample sample = sample_joystick_script(config.script, t_s);
     // Written before inversion so that the reading side, which inverts, shows the script's values.
-    script_device->set_axis(config.axis_x,
-                            sdl_axis_from_normalised(config.invert_x ? -s.jx : s.jx));
-    script_device->set_axis(config.axis_y,
-                            sdl_axis_from_normalised(config.invert_y ? -s.jy : s.jy));
-    script_device->set_button(config.enable_button, s.enable);
-    script_device->set_button(config.reset_button, false);
+    util::Status s = script_device->set_axis(
+        config.axis_x, sdl_axis_from_normalised(config.invert_x ? -sample.jx : sample.jx));
+    if (s.ok()) {
+      s = script_device->set_axis(
+          config.axis_y, sdl_axis_from_normalised(config.invert_y ? -sample.jy : sample.jy));
+    }
+    if (s.ok()) s = script_device->set_button(config.enable_button, sample.enable);
+    if (s.ok()) s = script_device->set_button(config.reset_button, false);
+    return s;
   }
 
-  void handle_device_events() {
+  util::Status handle_device_events() {
     bool look_for_device = false;
     SDL_Event events[event_batch];
     for (;;) {
       const int n = SDL_PeepEvents(events, event_batch, SDL_GETEVENT, SDL_JOYDEVICEADDED,
                                    SDL_JOYDEVICEREMOVED);
-      if (n < 0) throw std::runtime_error(std::string("SDL_PeepEvents: ") + SDL_GetError());
+      if (n < 0) return util::fail(std::string("SDL_PeepEvents: ") + SDL_GetError());
       for (int i = 0; i < n; ++i) {
         if (events[i].type == SDL_JOYDEVICEADDED) {
           on_added(events[i].jdevice.which);
@@ -432,6 +443,7 @@ struct SdlJoystick::Impl {
         }
       }
     }
+    return {};
   }
 
   void on_added(int index) {
@@ -531,25 +543,22 @@ struct SdlJoystick::Impl {
   }
 };
 
-Opened<SdlJoystick> SdlJoystick::open(const SdlJoystickOptions& options, Clock clock) {
-  std::unique_ptr<Impl> impl;
-  try {
-    impl = std::make_unique<Impl>(options, std::move(clock));  // validates the options
-  } catch (const std::invalid_argument& e) {
-    return Opened<SdlJoystick>::failure(e.what());
-  }
+util::Result<std::unique_ptr<SdlJoystick>> SdlJoystick::open(const SdlJoystickOptions& options,
+                                                             Clock clock) {
+  util::Result<DeviceSelection> selection = select_device(options);
+  if (!selection.ok()) return util::fail(selection.error());
+  if (!clock) return util::fail("joystick: no clock");
   if (instance_alive.exchange(true)) {
-    return Opened<SdlJoystick>::failure(
-        "joystick: another SdlJoystick exists; SDL allows one per process");
+    return util::fail("joystick: another SdlJoystick exists; SDL allows one per process");
   }
-  std::unique_ptr<SdlJoystick> js(new SdlJoystick(std::move(impl)));
+  std::unique_ptr<SdlJoystick> js(
+      new SdlJoystick(std::make_unique<Impl>(options, selection.take(), std::move(clock))));
   js->owns_sdl_ = true;
-  try {
-    js->impl_->start();
-  } catch (const std::exception& e) {               // SDL or the script device did not start
-    return Opened<SdlJoystick>::failure(e.what());  // js releases the SDL slot
+  // SDL or the script device did not start: js releases the SDL slot.
+  if (const util::Status started = js->impl_->start(); !started.ok()) {
+    return util::fail(started.error());
   }
-  return Opened<SdlJoystick>::device(std::move(js));
+  return js;
 }
 
 SdlJoystick::SdlJoystick(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -3,7 +3,7 @@
 // device, so whatever reads it goes through the real SDL open/update/read path. SdlJoystick uses it
 // to play `joystick.source: script`; tests use it to plug, move and unplug sticks.
 //
-// Thread rule: SDL is driven by SdlJoystick's pump thread alone, so construct, use and destroy an
+// Thread rule: SDL is driven by SdlJoystick's pump thread alone, so attach, use and destroy an
 // SdlVirtualJoystick only on that thread (SdlJoystick::run_on_sdl_thread), and destroy it before
 // the SdlJoystick that runs SDL (SDL_Quit frees every virtual device and open handle).
 // Header-only, private to the io room; the joystick tests include it from src/io/ to plug their
@@ -11,19 +11,25 @@
 #include <SDL.h>
 
 #include <cstdint>
-#include <stdexcept>
+#include <memory>
 #include <string>
+
+#include "contourd/io/sdl_joystick.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::io {
 
 class SdlVirtualJoystick {
  public:
-  /// Attaches the device (SDL sends SDL_JOYDEVICEADDED) and opens a handle to drive it.
-  SdlVirtualJoystick(const std::string& name, int axes, int buttons) {
-    if (axes < 0 || axes > 255 || buttons < 0 || buttons > 255) {
-      throw std::invalid_argument("virtual joystick '" + name + "': " + std::to_string(axes) +
-                                  " axes, " + std::to_string(buttons) +
-                                  " buttons; allowed: 0 .. 255 of each");
+  /// Attaches the device (SDL sends SDL_JOYDEVICEADDED) and opens a handle to drive it; fails
+  /// on a count beyond what SDL can number, or when SDL refuses.
+  static util::Result<std::unique_ptr<SdlVirtualJoystick>> attach(const std::string& name, int axes,
+                                                                  int buttons) {
+    constexpr int most = max_sdl_control_index + 1;
+    if (axes < 0 || axes > most || buttons < 0 || buttons > most) {
+      return util::fail("virtual joystick '" + name + "': " + std::to_string(axes) + " axes, " +
+                        std::to_string(buttons) + " buttons; allowed: 0 .. " +
+                        std::to_string(most) + " of each");
     }
     SDL_VirtualJoystickDesc desc{};
     desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
@@ -34,17 +40,16 @@ class SdlVirtualJoystick {
     desc.name = name.c_str();  // SDL copies it
     const int index = SDL_JoystickAttachVirtualEx(&desc);
     if (index < 0) {
-      throw std::runtime_error("virtual joystick '" + name +
-                               "': SDL_JoystickAttachVirtualEx failed: " + SDL_GetError());
+      return util::fail("virtual joystick '" + name +
+                        "': SDL_JoystickAttachVirtualEx failed: " + SDL_GetError());
     }
-    handle_ = SDL_JoystickOpen(index);
-    if (handle_ == nullptr) {
+    SDL_Joystick* handle = SDL_JoystickOpen(index);
+    if (handle == nullptr) {
       const std::string error = SDL_GetError();
       SDL_JoystickDetachVirtual(index);
-      throw std::runtime_error("virtual joystick '" + name +
-                               "': SDL_JoystickOpen failed: " + error);
+      return util::fail("virtual joystick '" + name + "': SDL_JoystickOpen failed: " + error);
     }
-    instance_id_ = SDL_JoystickInstanceID(handle_);
+    return std::unique_ptr<SdlVirtualJoystick>(new SdlVirtualJoystick(handle));
   }
 
   /// Detaches the device (SDL sends SDL_JOYDEVICEREMOVED) and closes the driving handle.
@@ -63,23 +68,24 @@ class SdlVirtualJoystick {
   SdlVirtualJoystick& operator=(const SdlVirtualJoystick&) = delete;
 
   /// The raw SDL axis value; readers see it after their next SDL_JoystickUpdate.
-  void set_axis(int axis, std::int16_t raw) {
-    if (SDL_JoystickSetVirtualAxis(handle_, axis, raw) != 0) {
-      throw std::runtime_error("virtual joystick: axis " + std::to_string(axis) + ": " +
-                               SDL_GetError());
-    }
+  util::Status set_axis(int axis, std::int16_t raw) {
+    if (SDL_JoystickSetVirtualAxis(handle_, axis, raw) == 0) return {};
+    return util::fail("virtual joystick: axis " + std::to_string(axis) + ": " + SDL_GetError());
   }
 
-  void set_button(int button, bool pressed) {
-    if (SDL_JoystickSetVirtualButton(handle_, button, pressed ? SDL_PRESSED : SDL_RELEASED) != 0) {
-      throw std::runtime_error("virtual joystick: button " + std::to_string(button) + ": " +
-                               SDL_GetError());
+  util::Status set_button(int button, bool pressed) {
+    if (SDL_JoystickSetVirtualButton(handle_, button, pressed ? SDL_PRESSED : SDL_RELEASED) == 0) {
+      return {};
     }
+    return util::fail("virtual joystick: button " + std::to_string(button) + ": " + SDL_GetError());
   }
 
   SDL_JoystickID instance_id() const { return instance_id_; }
 
  private:
+  explicit SdlVirtualJoystick(SDL_Joystick* handle)
+      : handle_(handle), instance_id_(SDL_JoystickInstanceID(handle)) {}
+
   SDL_Joystick* handle_ = nullptr;
   SDL_JoystickID instance_id_ = -1;
 };

@@ -5,14 +5,14 @@
 
 namespace contourd::io {
 
-Opened<TimerSync> TimerSync::open(double period_s, util::Nanos first_tick_ns) {
+util::Result<std::unique_ptr<TimerSync>> TimerSync::open(double period_s,
+                                                         util::Nanos first_tick_ns) {
   const util::Nanos period_ns = util::seconds_to_ns(period_s);
   if (!(period_ns > 0)) {
-    return Opened<TimerSync>::failure("sync.source: timer: period " + std::to_string(period_s) +
-                                      " s must be positive");
+    return util::fail("sync.source: timer: period " + std::to_string(period_s) +
+                      " s must be positive");
   }
-  return Opened<TimerSync>::device(
-      std::unique_ptr<TimerSync>(new TimerSync(period_ns, first_tick_ns)));
+  return std::unique_ptr<TimerSync>(new TimerSync(period_ns, first_tick_ns));
 }
 
 SyncEvent TimerSync::wait(util::Nanos deadline_ns) {

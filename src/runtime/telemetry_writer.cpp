@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <stdexcept>
 #include <string_view>
 
 #include "contourd/control/control_law.hpp"
@@ -37,6 +36,19 @@ std::string TelemetryWriter::rotated_path(const std::string& csv_path, int k) {
   return k == 0 ? csv_path : csv_path + "." + std::to_string(k);
 }
 
+util::Result<std::unique_ptr<TelemetryWriter>> TelemetryWriter::open(
+    TelemetryChannel& channel, const std::string& csv_path, std::chrono::nanoseconds idle_sleep,
+    TelemetryTap* tap, const TelemetryRotation& rotation) {
+  std::unique_ptr<TelemetryWriter> w(
+      new TelemetryWriter(channel, csv_path, idle_sleep, tap, rotation));
+  if (const util::Status opened = w->open_csv(); !opened.ok()) return util::fail(opened.error());
+  w->thread_ = std::thread([writer = w.get()] {
+    pthread_setname_np(pthread_self(), "contourd-log");
+    writer->run();
+  });
+  return w;
+}
+
 TelemetryWriter::TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path,
                                  std::chrono::nanoseconds idle_sleep, TelemetryTap* tap,
                                  const TelemetryRotation& rotation)
@@ -44,36 +56,34 @@ TelemetryWriter::TelemetryWriter(TelemetryChannel& channel, const std::string& c
       csv_path_(csv_path),
       rotation_(rotation),
       idle_sleep_(idle_sleep),
-      tap_(tap) {
-  if (!csv_path.empty()) {
-    // The previous run's file becomes X.1 (keep_files 0: nowhere to keep it, "w" starts afresh).
-    struct stat st {};
-    if (rotation_.at_start && rotation_.keep_files > 0 && ::stat(csv_path.c_str(), &st) == 0 &&
-        S_ISREG(st.st_mode) && st.st_size > 0) {
-      shift_rotated();
-      const std::string first = rotated_path(csv_path_, 1);
-      if (std::rename(csv_path_.c_str(), first.c_str()) == 0) {
-        rotations_.fetch_add(1);
-        spdlog::info("telemetry: {} of the previous run ({} bytes) kept as {}", csv_path_,
-                     static_cast<long long>(st.st_size), first);
-      } else {
-        const int error = errno;
-        rotation_error(csv_path_, "renaming to " + first, error, "; overwriting it instead");
-      }
+      tap_(tap) {}
+
+util::Status TelemetryWriter::open_csv() {
+  if (csv_path_.empty()) return {};
+  // The previous run's file becomes X.1 (keep_files 0: nowhere to keep it, "w" starts afresh).
+  struct stat st {};
+  if (rotation_.at_start && rotation_.keep_files > 0 && ::stat(csv_path_.c_str(), &st) == 0 &&
+      S_ISREG(st.st_mode) && st.st_size > 0) {
+    shift_rotated();
+    const std::string first = rotated_path(csv_path_, 1);
+    if (std::rename(csv_path_.c_str(), first.c_str()) == 0) {
+      rotations_.fetch_add(1);
+      spdlog::info("telemetry: {} of the previous run ({} bytes) kept as {}", csv_path_,
+                   static_cast<long long>(st.st_size), first);
+    } else {
+      const int error = errno;
+      rotation_error(csv_path_, "renaming to " + first, error, "; overwriting it instead");
     }
-    csv_ = std::fopen(csv_path.c_str(), "w");
-    if (csv_ == nullptr) {
-      throw std::runtime_error("telemetry.csv_path: " + csv_path +
-                               ": cannot open for writing: " + std::strerror(errno));
-    }
-    struct stat opened {};
-    rotatable_ = ::fstat(::fileno(csv_), &opened) == 0 && S_ISREG(opened.st_mode);
-    write_header();
   }
-  thread_ = std::thread([this] {
-    pthread_setname_np(pthread_self(), "contourd-log");
-    run();
-  });
+  csv_ = std::fopen(csv_path_.c_str(), "w");
+  if (csv_ == nullptr) {
+    return util::fail("telemetry.csv_path: " + csv_path_ +
+                      ": cannot open for writing: " + std::strerror(errno));
+  }
+  struct stat opened {};
+  rotatable_ = ::fstat(::fileno(csv_), &opened) == 0 && S_ISREG(opened.st_mode);
+  write_header();
+  return {};
 }
 
 TelemetryWriter::~TelemetryWriter() { stop(); }

@@ -24,14 +24,14 @@ std::string source_path(const std::string& relative) {
 
 ToolModel shipped_tool() {
   const auto t = load_tool_model(source_path("src/cell/presets/tool.yaml"));
-  if (!t.params) throw std::runtime_error(t.errors);
-  return *t.params;
+  if (!t.ok()) throw std::runtime_error(t.error());
+  return t.value();
 }
 
 CellPreset shipped_preset(const std::string& name) {
   const auto p = load_preset(source_path("src/cell/presets/" + name + ".yaml"));
-  if (!p.params) throw std::runtime_error(p.errors);
-  return *p.params;
+  if (!p.ok()) throw std::runtime_error(p.error());
+  return p.value();
 }
 
 TempDir::TempDir() {
@@ -228,16 +228,16 @@ void TestEgmPc::answer(const Pose& tcp) {
 CellThread::CellThread(const CellSetup& setup, ClockKind clock, double accept_timeout_s,
                        std::optional<std::uint16_t> egm_pc_port) {
   auto c = Cell::create(setup);
-  if (auto* e = std::get_if<Cell::CreateError>(&c)) throw std::runtime_error(e->message);
-  cell_ = std::move(std::get<0>(c));
+  if (!c.ok()) throw std::runtime_error(c.error().message);
+  cell_ = c.take();
   auto s = RobotServer::listen(0);
-  if (auto* e = std::get_if<std::string>(&s)) throw std::runtime_error(*e);
-  server_ = std::move(std::get<0>(s));
+  if (!s.ok()) throw std::runtime_error(s.error());
+  server_ = s.take();
   port_ = server_->port();
   if (egm_pc_port) {
     auto e = EgmEndpoint::open(*egm_pc_port);
-    if (auto* m = std::get_if<std::string>(&e)) throw std::runtime_error(*m);
-    egm_ = std::move(std::get<0>(e));
+    if (!e.ok()) throw std::runtime_error(e.error());
+    egm_ = e.take();
   }
   cell_->settle();
   cell_->start(*server_);

@@ -38,7 +38,7 @@ TEST(CellParams, ShippedToolLoads) {
 std::string errors_of(const std::string& text, bool preset) {
   TempDir dir;
   const std::string path = dir.write("p.yaml", text);
-  std::string e = preset ? load_preset(path).errors : load_tool_model(path).errors;
+  std::string e = preset ? load_preset(path).error() : load_tool_model(path).error();
   for (std::size_t at; (at = e.find(path)) != std::string::npos;) e.replace(at, path.size(), "F");
   return e;
 }

@@ -94,8 +94,8 @@ class ShippedModule : private ProgramOutput {
     setup.module_path = test::source_path("rapid/ContourServer.mod");
     setup.log = nullptr;
     auto loaded = RapidController::load(setup, motion_, *this, [] { return 0.0; });
-    if (auto* e = std::get_if<std::string>(&loaded)) throw std::runtime_error(*e);
-    controller_ = std::move(std::get<0>(loaded));
+    if (!loaded.ok()) throw std::runtime_error(loaded.error());
+    controller_ = loaded.take();
   }
   double constant(const std::string& name) const {
     const rapid::Value* v = controller_->engine().data(name);
@@ -185,12 +185,14 @@ TEST(DaemonCompat, TheDaemonsIioReaderReadsTheCellsSensors) {
   sensors.sysfs_root = dir.file("sysfs");
   SensorParams params = test::shipped_tool().sensors;
   params.noise_counts_rms = 0.0;
-  auto writer = std::move(std::get<0>(SysfsWriter::create(sensors.sysfs_root, params)));
+  auto created = SysfsWriter::create(sensors.sysfs_root, params);
+  ASSERT_TRUE(created.ok()) << created.error();
+  const std::unique_ptr<SysfsWriter> writer = created.take();
   Adc adc(params, 1);
   const JointPositions joints{-3.2, 4.5, -7.25};
   ASSERT_TRUE(writer->write(adc.sample(joints)));
 
-  io::Opened<io::IioToolSensors> opened = io::IioToolSensors::open(sensors);
+  util::Result<std::unique_ptr<io::IioToolSensors>> opened = io::IioToolSensors::open(sensors);
   ASSERT_TRUE(opened.ok()) << opened.error();
   const std::unique_ptr<io::IioToolSensors> sensors_device = opened.take();
   io::IioToolSensors& reader = *sensors_device;

@@ -30,8 +30,8 @@ Rest rest_on(const SurfaceSpec& spec, double x, double y) {
   const Surface surface(spec);
   const Pose flange = flange_over(surface, model, x, y);
   auto created = ToolPhysics::create(surface, model, flange);
-  EXPECT_TRUE(std::holds_alternative<std::unique_ptr<ToolPhysics>>(created));
-  ToolPhysics& p = *std::get<0>(created);
+  EXPECT_TRUE(created.ok()) << created.error();
+  ToolPhysics& p = *created.value();
   for (int i = 0; i < 500; ++i) p.step(flange);
   return {p.joints(), p.contact(), p.plate_pose()};
 }

@@ -510,8 +510,8 @@ TEST(RapidProtocol, AModuleThatDoesNotLoadIsRefusedWithItsPosition) {
   CellSetup setup = test::make_setup(test::flat_surface(), "paper", dir, 10.0);
   setup.robot_program = broken;
   auto created = Cell::create(setup);
-  const auto* error = std::get_if<Cell::CreateError>(&created);
-  ASSERT_NE(error, nullptr);
+  ASSERT_FALSE(created.ok());
+  const Cell::CreateError* error = &created.error();
   EXPECT_TRUE(error->bad_input);
   // "<file>:<line>:<column>: ..." on the line of the edit.
   const std::string text = test::read_text(broken);

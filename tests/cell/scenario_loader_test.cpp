@@ -32,9 +32,9 @@ std::string replace_line(std::string text, const std::string& key, const std::st
 std::string errors_of(const std::string& text) {
   TempDir dir;
   const std::string path = dir.write("s.yaml", text);
-  const ScenarioLoad r = load_scenario(path);
-  EXPECT_FALSE(r.scenario.has_value());
-  std::string e = r.errors;
+  const util::Result<Scenario> r = load_scenario(path);
+  EXPECT_FALSE(r.ok());
+  std::string e = r.error();
   for (std::size_t at; (at = e.find(path)) != std::string::npos;) e.replace(at, path.size(), "F");
   return e;
 }
@@ -42,9 +42,9 @@ std::string errors_of(const std::string& text) {
 TEST(ScenarioLoader, ReadsAValidSineScenario) {
   TempDir dir;
   const std::string path = dir.write("s.yaml", sine_surface + programmed_operator + rest);
-  const ScenarioLoad r = load_scenario(path);
-  ASSERT_TRUE(r.scenario.has_value()) << r.errors;
-  const Scenario& s = *r.scenario;
+  const util::Result<Scenario> r = load_scenario(path);
+  ASSERT_TRUE(r.ok()) << r.error();
+  const Scenario& s = r.value();
   const auto& sine = std::get<SineSpec>(s.surface.shape);
   EXPECT_EQ(sine.length_mm, 500.0);
   EXPECT_EQ(sine.width_mm, 70.0);
@@ -79,25 +79,25 @@ duration_s: 2.5
 seed: 0
 config: /etc/contourd.yaml
 )");
-  const ScenarioLoad r = load_scenario(path);
-  ASSERT_TRUE(r.scenario.has_value()) << r.errors;
-  const auto& p = std::get<ProfileSpec>(r.scenario->surface.shape);
+  const util::Result<Scenario> r = load_scenario(path);
+  ASSERT_TRUE(r.ok()) << r.error();
+  const auto& p = std::get<ProfileSpec>(r.value().surface.shape);
   ASSERT_EQ(p.points_mm.size(), 3u);
   EXPECT_EQ(p.points_mm[1][0], 100.0);
   EXPECT_EQ(p.points_mm[1][1], 5.0);
   EXPECT_EQ(p.width_mm, 60.0);
-  ASSERT_TRUE(r.scenario->surface.start_mm.has_value());
-  EXPECT_EQ(r.scenario->surface.start_mm->at(0), 50.0);
-  EXPECT_EQ(r.scenario->surface.start_mm->at(1), 30.0);
-  ASSERT_EQ(r.scenario->op.script.size(), 2u);
-  EXPECT_EQ(r.scenario->op.script[1].t_s, 1.5);
-  EXPECT_EQ(r.scenario->op.script[1].jx, 1.0);
-  EXPECT_EQ(r.scenario->op.script[1].jy, -0.5);
-  EXPECT_TRUE(r.scenario->op.script[1].enable);
-  EXPECT_FALSE(r.scenario->op.script[0].enable);
-  EXPECT_EQ(r.scenario->mode, vocabulary::Mode::manual);
-  EXPECT_EQ(r.scenario->preset, PresetName::egm);
-  EXPECT_EQ(r.scenario->config_path(), "/etc/contourd.yaml");
+  ASSERT_TRUE(r.value().surface.start_mm.has_value());
+  EXPECT_EQ(r.value().surface.start_mm->at(0), 50.0);
+  EXPECT_EQ(r.value().surface.start_mm->at(1), 30.0);
+  ASSERT_EQ(r.value().op.script.size(), 2u);
+  EXPECT_EQ(r.value().op.script[1].t_s, 1.5);
+  EXPECT_EQ(r.value().op.script[1].jx, 1.0);
+  EXPECT_EQ(r.value().op.script[1].jy, -0.5);
+  EXPECT_TRUE(r.value().op.script[1].enable);
+  EXPECT_FALSE(r.value().op.script[0].enable);
+  EXPECT_EQ(r.value().mode, vocabulary::Mode::manual);
+  EXPECT_EQ(r.value().preset, PresetName::egm);
+  EXPECT_EQ(r.value().config_path(), "/etc/contourd.yaml");
 }
 
 TEST(ScenarioLoader, ReadsAGrid) {
@@ -106,9 +106,9 @@ TEST(ScenarioLoader, ReadsAGrid) {
       "surface:\n  type: grid\n  dx_mm: 10\n  dy_mm: 20\n"
       "  z_mm: [[0, 1, 2], [3, 4, 5]]\n";
   const std::string path = dir.write("s.yaml", grid + programmed_operator + rest);
-  const ScenarioLoad r = load_scenario(path);
-  ASSERT_TRUE(r.scenario.has_value()) << r.errors;
-  const auto& g = std::get<GridSpec>(r.scenario->surface.shape);
+  const util::Result<Scenario> r = load_scenario(path);
+  ASSERT_TRUE(r.ok()) << r.error();
+  const auto& g = std::get<GridSpec>(r.value().surface.shape);
   EXPECT_EQ(g.dx_mm, 10.0);
   EXPECT_EQ(g.dy_mm, 20.0);
   ASSERT_EQ(g.z_mm.size(), 2u);
@@ -203,8 +203,8 @@ TEST(ScenarioLoader, ReportsEveryErrorInFileOrder) {
 
 TEST(ScenarioLoader, RejectsUnreadableAndMalformedFiles) {
   TempDir dir;
-  const ScenarioLoad missing = load_scenario(dir.file("none.yaml"));
-  EXPECT_EQ(missing.errors, dir.file("none.yaml") + ": cannot read: No such file or directory");
+  const util::Result<Scenario> missing = load_scenario(dir.file("none.yaml"));
+  EXPECT_EQ(missing.error(), dir.file("none.yaml") + ": cannot read: No such file or directory");
   EXPECT_EQ(errors_of("surface: [1, 2\n"), "F:2:1: not valid YAML: end of sequence flow not found");
   EXPECT_EQ(errors_of("- 1\n- 2\n"),
             "F:1:1: expected a map of keys (surface, operator, mode, ...), got a list");
@@ -219,11 +219,11 @@ TEST(ScenarioLoader, LoadsEveryShippedScenario) {
   std::size_t count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".yaml") continue;
-    const ScenarioLoad r = load_scenario(entry.path().string());
-    EXPECT_TRUE(r.scenario.has_value()) << r.errors;
-    if (r.scenario) {
-      EXPECT_TRUE(std::filesystem::exists(r.scenario->config_path()))
-          << entry.path() << ": config " << r.scenario->config_path() << " does not exist";
+    const util::Result<Scenario> r = load_scenario(entry.path().string());
+    EXPECT_TRUE(r.ok()) << r.error();
+    if (r.ok()) {
+      EXPECT_TRUE(std::filesystem::exists(r.value().config_path()))
+          << entry.path() << ": config " << r.value().config_path() << " does not exist";
     }
     ++count;
   }

@@ -60,8 +60,8 @@ TEST(Adc, NoiseIsSeededAndHasTheConfiguredSpread) {
 TEST(SysfsWriter, WritesTheIioTree) {
   TempDir dir;
   auto created = SysfsWriter::create(dir.file("root"), noiseless_sensors());
-  ASSERT_TRUE(std::holds_alternative<std::unique_ptr<SysfsWriter>>(created));
-  SysfsWriter& w = *std::get<0>(created);
+  ASSERT_TRUE(created.ok()) << created.error();
+  SysfsWriter& w = *created.value();
   const std::string dev = dir.file("root/iio:device0");
   EXPECT_EQ(w.device_dir(), dev);
   EXPECT_EQ(test::read_text(dev + "/name"), "contour-cell-adc\n");
@@ -81,7 +81,9 @@ TEST(SysfsWriter, WritesTheIioTree) {
 
 TEST(SysfsWriter, ReplacesFilesAtomically) {
   TempDir dir;
-  auto w = std::move(std::get<0>(SysfsWriter::create(dir.file("root"), noiseless_sensors())));
+  auto created = SysfsWriter::create(dir.file("root"), noiseless_sensors());
+  ASSERT_TRUE(created.ok()) << created.error();
+  const std::unique_ptr<SysfsWriter> w = created.take();
   const std::string raw = dir.file("root/iio:device0/in_voltage0_raw");
   ASSERT_TRUE(w->write(AdcCounts{{7, 7, 7}}));
   struct stat before {};
@@ -112,11 +114,10 @@ TEST(SysfsWriter, ReportsAnUnwritableRoot) {
   TempDir dir;
   const std::string file = dir.write("plain-file", "");
   auto created = SysfsWriter::create(file, noiseless_sensors());
-  ASSERT_TRUE(std::holds_alternative<std::string>(created));
-  EXPECT_NE(std::get<std::string>(created).find("cannot create the sensor directory " + file +
-                                                "/iio:device0"),
+  ASSERT_FALSE(created.ok());
+  EXPECT_NE(created.error().find("cannot create the sensor directory " + file + "/iio:device0"),
             std::string::npos)
-      << std::get<std::string>(created);
+      << created.error();
 }
 
 }  // namespace

@@ -90,11 +90,36 @@ TEST(ConfigLoaderErrors, OutOfRange) {
   EXPECT_EQ(errors_of(minimal_with("v_max_mm_s: 100", "v_max_mm_s: 100\n  joystick_deadzone: 1")),
             "t.yaml:10:22: motion.joystick_deadzone: 1 is out of range; allowed 0 up to but not "
             "including 1");
-  EXPECT_EQ(errors_of(minimal_with("dz: {index: 0,", "dz: {index: 256,")),
-            "t.yaml:12:17: sensors.channels.dz.index: 256 is out of range; allowed 0 to 255");
+  EXPECT_EQ(errors_of(minimal_with("dz: {index: 0,", "dz: {index: 2147483648,")),
+            "t.yaml:12:17: sensors.channels.dz.index: 2147483648 is out of range; allowed 0 to "
+            "2147483647");
   EXPECT_EQ(errors_of(minimal_with("dz: {index: 0,", "dz: {index: 99999999999999999999,")),
             "t.yaml:12:17: sensors.channels.dz.index: 99999999999999999999 is out of range; "
-            "allowed 0 to 255");
+            "allowed 0 to 2147483647");
+}
+
+// The bounds of the devices are their drivers' (io::max_sdl_control_index, io::max_iio_channel,
+// io::max_gpio_line): what the loader accepts, the driver accepts, and the loader says where.
+TEST(ConfigLoaderErrors, DeviceBoundsAreTheDriversOwn) {
+  EXPECT_EQ(errors_of(minimal_plus("joystick:\n  axis_x: 256\n")),
+            "t.yaml:20:11: joystick.axis_x: 256 is out of range; allowed 0 to 255");
+  EXPECT_EQ(errors_of(minimal_plus("joystick:\n  reset_button: 256\n")),
+            "t.yaml:20:17: joystick.reset_button: 256 is out of range; allowed 0 to 255");
+  EXPECT_EQ(errors_of(minimal_with("source: timer", "source: timer\n  gpio: {line: 65535}")),
+            "t.yaml:19:16: sync.gpio.line: 65535 is out of range; allowed 0 to 65534");
+  const LoadResult highest =
+      load_string(minimal_with("source: timer", "source: timer\n  gpio: {line: 65534}") +
+                      "joystick:\n  axis_x: 255\n  axis_y: 254\n  enable_button: 255\n"
+                      "  reset_button: 254\n",
+                  "t.yaml");
+  ASSERT_TRUE(highest.ok()) << highest.message();
+  EXPECT_EQ(highest.config->joystick.axis_x, 255);
+  EXPECT_EQ(highest.config->joystick.enable_button, 255);
+  EXPECT_EQ(highest.config->sync.gpio.line, 65534u);
+  const LoadResult channel =
+      load_string(minimal_with("dz: {index: 0,", "dz: {index: 2147483647,"), "t.yaml");
+  ASSERT_TRUE(channel.ok()) << channel.message();
+  EXPECT_EQ(channel.config->sensors.dz.index, 2147483647u);
 }
 
 TEST(ConfigLoaderErrors, NonFiniteNumber) {

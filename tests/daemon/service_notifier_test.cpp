@@ -42,10 +42,9 @@ class FakeCycle {
 };
 
 NotifySocket socket_to(const FakeNotifySocket& fake) {
-  std::string error;
-  std::optional<NotifySocket> s = NotifySocket::open(fake.address(), error);
-  EXPECT_TRUE(s) << error;
-  return std::move(*s);
+  util::Result<NotifySocket> s = NotifySocket::open(fake.address());
+  EXPECT_TRUE(s.ok()) << s.error();
+  return s.take();
 }
 
 NotifierOptions options(std::optional<std::chrono::microseconds> watchdog) {
@@ -165,30 +164,42 @@ TEST(ServiceNotifierTick, AQuarterOfTheWatchdogUnlessTheCycleIsSlower) {
 }
 
 TEST(SystemdEnvironment, NotifySocketAndWatchdogAreParsedOrRefusedWithAReason) {
-  std::string warning;
   ::unsetenv("NOTIFY_SOCKET");
-  EXPECT_FALSE(NotifySocket::from_environment(warning));
-  EXPECT_TRUE(warning.empty()) << "not under systemd: nothing to say";
+  {
+    const util::Result<std::optional<NotifySocket>> unset = NotifySocket::from_environment();
+    ASSERT_TRUE(unset.ok()) << "not under systemd: nothing to say, got: " << unset.error();
+    EXPECT_FALSE(unset.value());
+  }
   ::setenv("NOTIFY_SOCKET", "relative/path", 1);
-  EXPECT_FALSE(NotifySocket::from_environment(warning));
-  EXPECT_NE(warning.find("NOTIFY_SOCKET=relative/path: not an absolute path"), std::string::npos)
-      << warning;
+  {
+    const util::Result<std::optional<NotifySocket>> bad = NotifySocket::from_environment();
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().find("NOTIFY_SOCKET=relative/path: not an absolute path"),
+              std::string::npos)
+        << bad.error();
+  }
   ::unsetenv("NOTIFY_SOCKET");
 
-  warning.clear();
+  using Interval = util::Result<std::optional<std::chrono::microseconds>>;
   ::unsetenv("WATCHDOG_PID");
   ::setenv("WATCHDOG_USEC", "5000000", 1);
-  EXPECT_EQ(watchdog_interval_from_environment(warning), std::chrono::microseconds(5'000'000));
+  const Interval five = watchdog_interval_from_environment();
+  ASSERT_TRUE(five.ok()) << five.error();
+  EXPECT_EQ(five.value(), std::chrono::microseconds(5'000'000));
   ::setenv("WATCHDOG_PID", std::to_string(::getpid() + 1).c_str(), 1);
-  EXPECT_FALSE(watchdog_interval_from_environment(warning)) << "meant for another process";
+  const Interval other = watchdog_interval_from_environment();
+  ASSERT_TRUE(other.ok()) << other.error();
+  EXPECT_FALSE(other.value()) << "meant for another process";
   ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
-  EXPECT_TRUE(watchdog_interval_from_environment(warning));
-  EXPECT_TRUE(warning.empty());
+  const Interval ours = watchdog_interval_from_environment();
+  ASSERT_TRUE(ours.ok()) << ours.error();
+  EXPECT_TRUE(ours.value());
   for (const char* bad : {"abc", "-5", "0", "12x"}) {
-    warning.clear();
     ::setenv("WATCHDOG_USEC", bad, 1);
-    EXPECT_FALSE(watchdog_interval_from_environment(warning)) << bad;
-    EXPECT_NE(warning.find(std::string("WATCHDOG_USEC=") + bad), std::string::npos) << warning;
+    const Interval refused = watchdog_interval_from_environment();
+    ASSERT_FALSE(refused.ok()) << bad;
+    EXPECT_NE(refused.error().find(std::string("WATCHDOG_USEC=") + bad), std::string::npos)
+        << refused.error();
   }
   ::unsetenv("WATCHDOG_USEC");
   ::unsetenv("WATCHDOG_PID");

@@ -143,7 +143,9 @@ std::string with_token(const std::string& t = token) { return "X-Contourd-Token:
 class HmiServer : public ::testing::Test {
  protected:
   void start(const ServerOptions& options = test_options()) {
-    server_ = std::make_unique<Server>(options, feed_, board_, cycle_);
+    util::Result<std::unique_ptr<Server>> started = Server::start(options, feed_, board_, cycle_);
+    ASSERT_TRUE(started.ok()) << started.error();
+    server_ = started.take();
     port_ = server_->port();
     ASSERT_NE(port_, 0);
   }
@@ -388,16 +390,15 @@ TEST(HmiServerStart, ATakenPortIsOneClearError) {
   Feed feed;
   SettingsBoard board{control::AxisGains{}};
   FakeCycle cycle(feed, board);
-  Server first(test_options(), feed, board, cycle);
+  util::Result<std::unique_ptr<Server>> started = Server::start(test_options(), feed, board, cycle);
+  ASSERT_TRUE(started.ok()) << started.error();
+  const Server& first = *started.value();
   ServerOptions o = test_options();
   o.port = first.port();
-  try {
-    Server second(o, feed, board, cycle);
-    FAIL() << "a second server on the same port started";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "hmi.listen 127.0.0.1:" + std::to_string(o.port) +
-                                         ": cannot listen: Address already in use");
-  }
+  const util::Result<std::unique_ptr<Server>> second = Server::start(o, feed, board, cycle);
+  ASSERT_FALSE(second.ok()) << "a second server on the same port started";
+  EXPECT_EQ(second.error(), "hmi.listen 127.0.0.1:" + std::to_string(o.port) +
+                                ": cannot listen: Address already in use");
   EXPECT_EQ(first.url(), "http://127.0.0.1:" + std::to_string(first.port()) + "/");
 }
 
@@ -405,25 +406,24 @@ TEST(HmiTokenFile, IsReadOrRefusedWithItsPath) {
   char dir[] = "/tmp/contourd-token-XXXXXX";
   ASSERT_NE(::mkdtemp(dir), nullptr);
   const std::string path = std::string(dir) + "/token";
-  EXPECT_THROW(
-      {
-        try {
-          read_token_file(path);
-        } catch (const std::runtime_error& e) {
-          EXPECT_EQ(std::string(e.what()),
-                    "hmi.token_file " + path + ": cannot read: No such file or directory");
-          throw;
-        }
-      },
-      std::runtime_error);
+  const util::Result<std::string> missing = read_token_file(path);
+  EXPECT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error(), "hmi.token_file " + path + ": cannot read: No such file or directory");
   FILE* f = std::fopen(path.c_str(), "w");
   std::fputs("  short\n", f);
   std::fclose(f);
-  EXPECT_THROW(read_token_file(path), std::runtime_error);
+  const util::Result<std::string> short_token = read_token_file(path);
+  EXPECT_FALSE(short_token.ok());
+  EXPECT_EQ(short_token.error(),
+            "hmi.token_file " + path +
+                ": the first line must hold the token, 16 characters or more (e.g. `head -c 24 "
+                "/dev/urandom | base64`)");
   f = std::fopen(path.c_str(), "w");
   std::fputs("  0123456789abcdefXYZ \nsecond line\n", f);
   std::fclose(f);
-  EXPECT_EQ(read_token_file(path), "0123456789abcdefXYZ");
+  const util::Result<std::string> token = read_token_file(path);
+  ASSERT_TRUE(token.ok()) << token.error();
+  EXPECT_EQ(token.value(), "0123456789abcdefXYZ");
   std::remove(path.c_str());
   ::rmdir(dir);
 }

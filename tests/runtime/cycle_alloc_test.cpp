@@ -109,7 +109,9 @@ TEST_F(CycleAllocation, ThousandCyclesAllocateNothing) {
   reach_running();
   // From here on the writer thread is the telemetry channel's one consumer (as in the daemon);
   // this thread no longer pops.
-  TelemetryWriter writer(telemetry_, "");
+  const util::Result<std::unique_ptr<TelemetryWriter>> writer =
+      TelemetryWriter::open(telemetry_, "");
+  ASSERT_TRUE(writer.ok()) << writer.error();
   for (int i = 0; i < 20; ++i) {
     sync_.pulse();
     cycle_->run_once();
@@ -122,7 +124,9 @@ TEST_F(CycleAllocationEgm, ThousandCyclesWithTheEgmLinkAllocateNothing) {
   // The EgmRobot before each edge comes from the fake (its thread is not counted); the cycle
   // decodes it, moves the planned pose and encodes the EgmSensor.
   reach_running();
-  TelemetryWriter writer(telemetry_, "");
+  const util::Result<std::unique_ptr<TelemetryWriter>> writer =
+      TelemetryWriter::open(telemetry_, "");
+  ASSERT_TRUE(writer.ok()) << writer.error();
   for (int i = 0; i < 20; ++i) {
     egm_robot_->send_now();
     sync_.pulse();

@@ -74,17 +74,19 @@ class CycleRig : public ::testing::Test {
   void build() {
     cycle_.reset();
     link_.reset();
-    io::Opened<io::IioToolSensors> sensors = io::IioToolSensors::open(cfg_.sensors);
+    util::Result<std::unique_ptr<io::IioToolSensors>> sensors =
+        io::IioToolSensors::open(cfg_.sensors);
     ASSERT_TRUE(sensors.ok()) << sensors.error();
     sensors_ = sensors.take();
     if (egm_robot_) {
-      io::Opened<io::EgmRobotLink> link = io::EgmRobotLink::open(cfg_.robot.egm, egm_model_);
+      util::Result<std::unique_ptr<io::EgmRobotLink>> link =
+          io::EgmRobotLink::open(cfg_.robot.egm, egm_model_);
       ASSERT_TRUE(link.ok()) << link.error();
       std::unique_ptr<io::EgmRobotLink> egm = link.take();
       egm_robot_->set_target_port(egm->local_port());
       link_ = std::move(egm);
     } else {
-      io::Opened<io::AsioRobotLink> link = io::AsioRobotLink::open(cfg_.robot);
+      util::Result<std::unique_ptr<io::AsioRobotLink>> link = io::AsioRobotLink::open(cfg_.robot);
       ASSERT_TRUE(link.ok()) << link.error();
       link_ = link.take();
     }

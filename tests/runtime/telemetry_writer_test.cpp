@@ -72,7 +72,11 @@ class TelemetryWriterFiles : public ::testing::Test {
       r.seq = static_cast<std::uint32_t>(c);
       channel.push(r);
     }
-    TelemetryWriter writer(channel, csv_, milliseconds(1), nullptr, rotation);
+    util::Result<std::unique_ptr<TelemetryWriter>> opened =
+        TelemetryWriter::open(channel, csv_, milliseconds(1), nullptr, rotation);
+    EXPECT_TRUE(opened.ok()) << opened.error();
+    if (!opened.ok()) return Run{};
+    TelemetryWriter& writer = *opened.value();
     writer.stop();  // writes everything still queued
     return Run{writer.rows_written(), writer.rows_lost(), writer.rotations(),
                writer.rotation_errors(), channel.dropped_records()};

@@ -12,6 +12,7 @@
 
 #include "contourd/hmi/feed.hpp"
 #include "contourd/hmi/settings_board.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::hmi {
 
@@ -59,9 +60,11 @@ struct ServerCounters {
 
 class Server {
  public:
-  /// Listens and starts the thread. Throws std::runtime_error ("hmi.listen 127.0.0.1:8080:
-  /// cannot listen: Address already in use").
-  Server(const ServerOptions& options, Feed& feed, SettingsBoard& settings, ActionTarget& actions);
+  /// Listens and starts the thread; fails with one message ("hmi.listen 127.0.0.1:8080: cannot
+  /// listen: Address already in use").
+  static util::Result<std::unique_ptr<Server>> start(const ServerOptions& options, Feed& feed,
+                                                     SettingsBoard& settings,
+                                                     ActionTarget& actions);
   ~Server();  ///< closes every connection and joins the thread
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
@@ -73,11 +76,15 @@ class Server {
   struct Impl;
 
  private:
+  Server(const ServerOptions& options, Feed& feed, SettingsBoard& settings, ActionTarget& actions);
+  /// The start-up part of start(): the address parsed, the port bound and listened on.
+  util::Status listen();
+
   std::unique_ptr<Impl> impl_;
 };
 
-/// The token in `path`: its first line, surrounding white space removed. Throws
-/// std::runtime_error naming the key and the path when it cannot be read or holds no token.
-std::string read_token_file(const std::string& path);
+/// The token in `path`: its first line, surrounding white space removed. Fails naming the key
+/// and the path when it cannot be read or holds no token.
+util::Result<std::string> read_token_file(const std::string& path);
 
 }  // namespace contourd::hmi

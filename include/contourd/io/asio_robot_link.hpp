@@ -14,8 +14,8 @@
 #include <memory>
 #include <string>
 
-#include "contourd/io/opened.hpp"
 #include "contourd/io/robot_link.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::io {
 
@@ -36,7 +36,7 @@ class AsioRobotLink final : public RobotLink {
   /// now, preferring IPv4) and opens nothing yet: the first poll() starts the first connect.
   /// Fails with a message naming the robot.* key on an empty or unresolvable host or a
   /// non-positive port or timeout (the config loader rules most of these out already).
-  static Opened<AsioRobotLink> open(const RobotLinkOptions& options);
+  static util::Result<std::unique_ptr<AsioRobotLink>> open(const RobotLinkOptions& options);
   ~AsioRobotLink() override;
   AsioRobotLink(const AsioRobotLink&) = delete;
   AsioRobotLink& operator=(const AsioRobotLink&) = delete;

@@ -24,9 +24,9 @@
 #include <memory>
 #include <string>
 
-#include "contourd/io/opened.hpp"
 #include "contourd/io/robot_link.hpp"
 #include "contourd/protocol/egm.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::io {
 
@@ -63,7 +63,8 @@ class EgmRobotLink final : public RobotLink {
   /// Resolves options.host once (numeric, or a name looked up now, IPv4 preferred) and binds a
   /// UDP socket to options.port on every address of its family. `model` must outlive the link.
   /// Fails with a message naming the robot.* key (bad host, port in use, ...).
-  static Opened<EgmRobotLink> open(const EgmLinkOptions& options, const EgmTargetModel& model);
+  static util::Result<std::unique_ptr<EgmRobotLink>> open(const EgmLinkOptions& options,
+                                                          const EgmTargetModel& model);
   ~EgmRobotLink() override;
   EgmRobotLink(const EgmRobotLink&) = delete;
   EgmRobotLink& operator=(const EgmRobotLink&) = delete;

@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "contourd/io/opened.hpp"
 #include "contourd/io/sync_source.hpp"
+#include "contourd/util/result.hpp"
 #include "contourd/util/time.hpp"
 
 struct gpiod_chip;
@@ -16,10 +16,15 @@ struct gpiod_line;
 
 namespace contourd::io {
 
+/// The highest line offset any GPIO chip can have: the kernel counts a chip's lines in 16 bits
+/// (struct gpio_chip's u16 ngpio), so a chip has at most 65535 lines, 0 .. 65534. A line below it
+/// may still be beyond the chip at hand: open() asks the chip.
+inline constexpr unsigned max_gpio_line = 65534;
+
 /// The robot's sync pulse on a GPIO line (`sync.gpio.*` in config/contourd.yaml).
 struct GpioSyncOptions {
   std::string chip = "gpiochip0";  ///< chip name, path (/dev/gpiochipN), label or number
-  unsigned line = 0;               ///< line offset on the chip
+  unsigned line = 0;               ///< line offset on the chip, 0 .. max_gpio_line
   double min_interval_s = 0.0;     ///< edges closer than this are a burst; 0 = period / 2
   bool operator==(const GpioSyncOptions&) const = default;
 };
@@ -53,7 +58,8 @@ class GpiodSync final : public SyncSource {
  public:
   /// Opens the chip (name, /dev path, label or number), requests rising-edge events on the line
   /// as consumer "contourd". Failure: one message naming the chip, the line and the errno text.
-  static Opened<GpiodSync> open(const GpioSyncOptions& options, double period_s);
+  static util::Result<std::unique_ptr<GpiodSync>> open(const GpioSyncOptions& options,
+                                                       double period_s);
 
   ~GpiodSync() override;
   GpiodSync(const GpiodSync&) = delete;

@@ -5,11 +5,12 @@
 // the cycle-time part: a fixed number of bounded syscalls, no allocation.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
-#include "contourd/io/opened.hpp"
 #include "contourd/io/tool_sensors.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::io {
 
@@ -19,9 +20,13 @@ struct IioCalibrationPoint {
   bool operator==(const IioCalibrationPoint&) const = default;
 };
 
+/// The highest channel index K of in_voltageK_raw: the kernel numbers an IIO device's channels
+/// with an int (struct iio_chan_spec's `channel`) and names their files after it.
+inline constexpr unsigned max_iio_channel = std::numeric_limits<int>::max();
+
 /// One potentiometer as configured (`sensors.channels.<name>`).
 struct IioChannelOptions {
-  unsigned index = 0;                                ///< K of in_voltageK_raw
+  unsigned index = 0;                                ///< K of in_voltageK_raw, 0 .. max_iio_channel
   std::array<IioCalibrationPoint, 2> calibration{};  ///< two points, linear map mV -> value
   double min_mV = 0.0;  ///< electrical range: readings outside it are faults
   double max_mV = 3300.0;
@@ -64,7 +69,7 @@ struct IioChannel {
 class IioToolSensors final : public ToolSensors {
  public:
   /// The sensors, or one message naming the config key, the path and what was expected.
-  static Opened<IioToolSensors> open(const IioSensorOptions& options);
+  static util::Result<std::unique_ptr<IioToolSensors>> open(const IioSensorOptions& options);
 
   ~IioToolSensors() override;
   IioToolSensors(const IioToolSensors&) = delete;

@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "contourd/io/joystick.hpp"
-#include "contourd/io/opened.hpp"
+#include "contourd/util/result.hpp"
 #include "contourd/util/time.hpp"
 #include "contourd/vocabulary/joystick_script_point.hpp"
 
@@ -68,11 +68,19 @@ struct SdlJoystickStatus {
 
 enum class JoystickSource : std::uint8_t { sdl, script };
 
+/// The highest axis or button index: SDL numbers a joystick's axes and buttons in 8 bits (the
+/// `axis` of SDL_JoyAxisEvent and the `button` of SDL_JoyButtonEvent are Uint8), so a control
+/// beyond 255 can never move.
+inline constexpr int max_sdl_control_index = 255;
+/// The highest SDL device index joystick.device may give as digits (four of them): SDL counts
+/// devices with an int, the bound keeps a typo from reading as an index.
+inline constexpr int max_sdl_device_index = 9999;
+
 /// The operator's stick (`joystick.*` in config/contourd.yaml).
 struct SdlJoystickOptions {
   JoystickSource source = JoystickSource::sdl;
-  std::string device = "0";  ///< SDL joystick name (substring) or index
-  int axis_x = 0;
+  std::string device = "0";  ///< SDL joystick name (substring) or index, 0 .. max_sdl_device_index
+  int axis_x = 0;            ///< 0 .. max_sdl_control_index, as the other three
   int axis_y = 1;
   bool invert_x = false;
   bool invert_y = true;   ///< most sticks report forward as negative
@@ -92,8 +100,8 @@ class SdlJoystick final : public Joystick {
   /// state is published, so a device SDL found at start-up is already open. Fails with one
   /// message naming the joystick.* key, or saying that SDL or the script device could not start,
   /// or that another SdlJoystick exists.
-  static Opened<SdlJoystick> open(const SdlJoystickOptions& options,
-                                  Clock clock = util::monotonic_now_ns);
+  static util::Result<std::unique_ptr<SdlJoystick>> open(const SdlJoystickOptions& options,
+                                                         Clock clock = util::monotonic_now_ns);
   ~SdlJoystick() override;  ///< stop()
   SdlJoystick(const SdlJoystick&) = delete;
   SdlJoystick& operator=(const SdlJoystick&) = delete;
@@ -110,7 +118,9 @@ class SdlJoystick final : public Joystick {
 
   /// Runs `fn` on the pump thread at the start of its next iteration and returns once the state
   /// of that iteration is published, so the effect of `fn` on the device is visible in latest().
-  /// Rethrows what `fn` throws. Blocks; not for the cycle. Used to drive SdlVirtualJoystick.
+  /// Rethrows what `fn` throws; std::logic_error when called from the pump thread itself or when
+  /// the pump thread is not running (a caller's mistake). Blocks; not for the cycle. Used to
+  /// drive SdlVirtualJoystick.
   void run_on_sdl_thread(std::function<void()> fn);
 
   /// How joystick.device was understood, for messages ("SDL device index 0").

@@ -3,9 +3,10 @@
 // (clock_nanosleep with TIMER_ABSTIME, so ticks do not drift with the caller's own timing), for
 // bench work without a robot.
 #include <cstdint>
+#include <memory>
 
-#include "contourd/io/opened.hpp"
 #include "contourd/io/sync_source.hpp"
+#include "contourd/util/result.hpp"
 #include "contourd/util/time.hpp"
 
 namespace contourd::io {
@@ -14,8 +15,8 @@ class TimerSync final : public SyncSource {
  public:
   /// Ticks at first_tick_ns, first_tick_ns + period, ...; fails unless period_s is a positive
   /// number of nanoseconds (the config loader guarantees that).
-  static Opened<TimerSync> open(double period_s,
-                                util::Nanos first_tick_ns = util::monotonic_now_ns());
+  static util::Result<std::unique_ptr<TimerSync>> open(
+      double period_s, util::Nanos first_tick_ns = util::monotonic_now_ns());
 
   /// Sleeps until the next tick and returns it (events = 1, t_ns = the tick's scheduled time).
   /// A caller late by whole periods skips the ticks it missed (counted in missed_ticks()) and

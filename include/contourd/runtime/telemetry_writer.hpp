@@ -30,11 +30,13 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <thread>
 
 #include "contourd/runtime/telemetry.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::runtime {
 
@@ -48,14 +50,15 @@ struct TelemetryRotation {
 
 class TelemetryWriter {
  public:
-  /// Opens csv_path (empty: no CSV), after rotating it per rotation.at_start. Throws
-  /// std::runtime_error with the path and errno text when it cannot be opened.
+  /// Opens csv_path (empty: no CSV), after rotating it per rotation.at_start, and starts the
+  /// thread; fails with the key, the path and the errno text when it cannot be opened.
   /// idle_sleep: how long the thread sleeps when it finds the channel empty
   /// (idle_sleep_for gives the daemon's choice).
   /// tap (may be null) sees every record after its row.
-  TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path,
-                  std::chrono::nanoseconds idle_sleep = std::chrono::milliseconds(5),
-                  TelemetryTap* tap = nullptr, const TelemetryRotation& rotation = {});
+  static util::Result<std::unique_ptr<TelemetryWriter>> open(
+      TelemetryChannel& channel, const std::string& csv_path,
+      std::chrono::nanoseconds idle_sleep = std::chrono::milliseconds(5),
+      TelemetryTap* tap = nullptr, const TelemetryRotation& rotation = {});
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
@@ -86,6 +89,11 @@ class TelemetryWriter {
   static const char* csv_header();
 
  private:
+  TelemetryWriter(TelemetryChannel& channel, const std::string& csv_path,
+                  std::chrono::nanoseconds idle_sleep, TelemetryTap* tap,
+                  const TelemetryRotation& rotation);
+  /// The start-up part of open(): the previous run's file rotated, the CSV opened, its header.
+  util::Status open_csv();
   void run();
   bool drain();
   void write_row(const TelemetryRecord& r);

@@ -15,5 +15,5 @@ add_library(contourd_cell_sim STATIC
   truth_log.cpp)
 contourd_room_headers(contourd_cell_sim cell/sim)
 target_link_libraries(contourd_cell_sim
-  PUBLIC contourd_cell_geometry contourd_yaml Eigen3::Eigen
+  PUBLIC contourd_cell_geometry contourd_util contourd_yaml Eigen3::Eigen
   PRIVATE mujoco::mujoco)

@@ -177,27 +177,24 @@ bool read_physics(MapReader& root, PhysicsParams& p) {
 
 /// `contents` names the file's sections for the message when the top level is not a map.
 template <class T, class ReadAll>
-ParamsLoad<T> load(const std::string& path, std::string_view contents, ReadAll read_all) {
+util::Result<T> load(const std::string& path, std::string_view contents, ReadAll read_all) {
   yaml::Diagnostics diag(path);
-  ParamsLoad<T> result;
-  const auto doc = yaml::load_map_file(path, diag, contents);
-  if (doc) {
+  if (const auto doc = yaml::load_map_file(path, diag, contents)) {
     MapReader root = MapReader::root(*doc, diag);
     T params;
     params.source_path = path;
     const bool ok = read_all(root, params);
     root.finish();
-    if (ok && diag.empty()) result.params = std::move(params);
+    if (ok && diag.empty()) return params;
   }
-  if (!result.params) result.errors = yaml::format_errors(diag.take_sorted());
-  return result;
+  return util::fail(yaml::format_errors(diag.take_sorted()));
 }
 
 }  // namespace
 
 double SensorParams::scale_mV() const { return vref_mV / static_cast<double>(1 << adc_bits); }
 
-ParamsLoad<CellPreset> load_preset(const std::string& path) {
+util::Result<CellPreset> load_preset(const std::string& path) {
   constexpr std::string_view contents = "sections (robot, lockstep)";
   return load<CellPreset>(path, contents, [](MapReader& root, CellPreset& p) {
     const bool robot_ok = read_robot(root, p.robot);
@@ -206,7 +203,7 @@ ParamsLoad<CellPreset> load_preset(const std::string& path) {
   });
 }
 
-ParamsLoad<ToolModel> load_tool_model(const std::string& path) {
+util::Result<ToolModel> load_tool_model(const std::string& path) {
   constexpr std::string_view contents = "sections (tool, sensors, physics)";
   return load<ToolModel>(path, contents, [](MapReader& root, ToolModel& t) {
     const bool tool_ok = read_tool(root, t.tool);

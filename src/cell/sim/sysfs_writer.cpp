@@ -12,15 +12,17 @@
 
 namespace contourd::cell {
 
-SysfsWriter::CreateResult SysfsWriter::create(const std::string& root, const SensorParams& params) {
+util::Result<std::unique_ptr<SysfsWriter>> SysfsWriter::create(const std::string& root,
+                                                               const SensorParams& params) {
   const std::string dir = root + "/iio:device0";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return "cannot create the sensor directory " + dir + ": " + ec.message();
+  if (ec) return util::fail("cannot create the sensor directory " + dir + ": " + ec.message());
   std::unique_ptr<SysfsWriter> w(new SysfsWriter(dir));
   w->dir_fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (w->dir_fd_ < 0)
-    return "cannot open the sensor directory " + dir + ": " + std::strerror(errno);
+  if (w->dir_fd_ < 0) {
+    return util::fail("cannot open the sensor directory " + dir + ": " + std::strerror(errno));
+  }
   const unsigned index[3] = {params.dz.index, params.theta_x.index, params.theta_y.index};
   for (std::size_t k = 0; k < 3; ++k) {
     std::snprintf(w->raw_names_[k].data(), w->raw_names_[k].size(), "in_voltage%u_raw", index[k]);
@@ -33,7 +35,7 @@ SysfsWriter::CreateResult SysfsWriter::create(const std::string& root, const Sen
   if (!w->replace("name", ".name.tmp", name.c_str(), name.size()) ||
       !w->replace("in_voltage_scale", ".in_voltage_scale.tmp", scale,
                   static_cast<std::size_t>(n))) {
-    return "cannot write the sensor files in " + dir + ": " + w->last_error();
+    return util::fail("cannot write the sensor files in " + dir + ": " + w->last_error());
   }
   return w;
 }

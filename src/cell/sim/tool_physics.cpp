@@ -19,8 +19,9 @@ constexpr const char* model_name = "contour-cell.xml";
 
 }  // namespace
 
-ToolPhysics::CreateResult ToolPhysics::create(const Surface& surface, const ToolModel& model,
-                                              const Pose& flange) {
+util::Result<std::unique_ptr<ToolPhysics>> ToolPhysics::create(const Surface& surface,
+                                                               const ToolModel& model,
+                                                               const Pose& flange) {
   std::unique_ptr<ToolPhysics> p(new ToolPhysics());
   const HeightGrid grid = surface.height_grid(model.physics.hfield_spacing_mm);
   const HfieldPlacement placement = place_hfield(grid);
@@ -31,14 +32,14 @@ ToolPhysics::CreateResult ToolPhysics::create(const Surface& surface, const Tool
   mj_defaultVFS(vfs.get());
   const int size = static_cast<int>(p->mjcf_.size());
   if (mj_makeEmptyFileVFS(vfs.get(), model_name, size) != 0) {
-    return std::string("MuJoCo: cannot create the in-memory model file");
+    return util::fail("MuJoCo: cannot create the in-memory model file");
   }
   const int index = mj_findFileVFS(vfs.get(), model_name);
   std::memcpy(vfs->filedata[index], p->mjcf_.data(), p->mjcf_.size());
   char error[1000] = "";
   p->m_ = mj_loadXML(model_name, vfs.get(), error, sizeof error);
   mj_deleteVFS(vfs.get());
-  if (p->m_ == nullptr) return std::string("MuJoCo rejected the tool model: ") + error;
+  if (p->m_ == nullptr) return util::fail(std::string("MuJoCo rejected the tool model: ") + error);
 
   // Elevations, normalised to 0..1 of the hfield's elevation scale.
   const double z_min_mm = placement.z_min_m * mm_per_m;
@@ -48,7 +49,7 @@ ToolPhysics::CreateResult ToolPhysics::create(const Surface& surface, const Tool
   }
 
   p->d_ = mj_makeData(p->m_);
-  if (p->d_ == nullptr) return std::string("MuJoCo: cannot allocate the simulation data");
+  if (p->d_ == nullptr) return util::fail("MuJoCo: cannot allocate the simulation data");
   p->surface_geom_ = mj_name2id(p->m_, mjOBJ_GEOM, "surface");
   p->flange_body_ = mj_name2id(p->m_, mjOBJ_BODY, "flange");
   p->plate_body_ = mj_name2id(p->m_, mjOBJ_BODY, "plate");

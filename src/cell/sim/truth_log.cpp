@@ -15,9 +15,11 @@ const char* TruthLog::header() {
          "theta_y_max_deg,plate_angle_max_deg\n";
 }
 
-TruthLog::CreateResult TruthLog::create(const std::string& path) {
+util::Result<std::unique_ptr<TruthLog>> TruthLog::create(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) return "cannot open the truth file " + path + ": " + std::strerror(errno);
+  if (f == nullptr) {
+    return util::fail("cannot open the truth file " + path + ": " + std::strerror(errno));
+  }
   std::unique_ptr<TruthLog> log(new TruthLog(f));
   std::setvbuf(f, nullptr, _IOFBF, 1 << 16);
   log->failed_ = std::fputs(header(), f) < 0;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -59,18 +60,22 @@ class JoystickRig {
 
   /// Plugs a virtual stick; returns its handle for the calls below.
   std::size_t plug(const std::string& name, int axes, int buttons) {
-    js.run_on_sdl_thread(
-        [&] { sticks_.push_back(std::make_unique<SdlVirtualJoystick>(name, axes, buttons)); });
+    js.run_on_sdl_thread([&] {
+      util::Result<std::unique_ptr<SdlVirtualJoystick>> attached =
+          SdlVirtualJoystick::attach(name, axes, buttons);
+      if (!attached.ok()) throw std::runtime_error(attached.error());
+      sticks_.push_back(attached.take());
+    });
     return sticks_.size() - 1;
   }
   void unplug(std::size_t stick) {
     js.run_on_sdl_thread([&] { sticks_.at(stick).reset(); });
   }
   void set_axis(std::size_t stick, int axis, std::int16_t raw) {
-    js.run_on_sdl_thread([&] { sticks_.at(stick)->set_axis(axis, raw); });
+    js.run_on_sdl_thread([&] { done(sticks_.at(stick)->set_axis(axis, raw)); });
   }
   void set_button(std::size_t stick, int button, bool pressed) {
-    js.run_on_sdl_thread([&] { sticks_.at(stick)->set_button(button, pressed); });
+    js.run_on_sdl_thread([&] { done(sticks_.at(stick)->set_button(button, pressed)); });
   }
   /// One more pump iteration (e.g. after stepping a ManualClock).
   void step() {
@@ -80,12 +85,17 @@ class JoystickRig {
   /// The joystick under test; a failed open has already failed the test.
   static std::unique_ptr<SdlJoystick> open_or_fail(const SdlJoystickOptions& c,
                                                    SdlJoystick::Clock clock) {
-    Opened<SdlJoystick> opened = SdlJoystick::open(c, std::move(clock));
+    util::Result<std::unique_ptr<SdlJoystick>> opened = SdlJoystick::open(c, std::move(clock));
     if (!opened.ok()) throw std::runtime_error("SdlJoystick::open: " + opened.error());
     return opened.take();
   }
 
  private:
+  /// A virtual stick's refusal reaches the test through run_on_sdl_thread.
+  static void done(const util::Status& s) {
+    if (!s.ok()) throw std::runtime_error(s.error());
+  }
+
   std::unique_ptr<SdlJoystick> owned_;
 
  public:

@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -66,12 +65,8 @@ TEST(JoystickScript, HoldsTheLastPointAfterTheEnd) {
 }
 
 std::string validation_error(const Script& script) {
-  try {
-    validate_joystick_script(script);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(accepted)";
+  const util::Status valid = validate_joystick_script(script);
+  return valid.ok() ? "(accepted)" : valid.error();
 }
 
 TEST(JoystickScript, ValidationNamesThePointAndWhatIsAllowed) {

@@ -246,20 +246,21 @@ TEST(SdlJoystick, RunOnSdlThreadRethrowsAndKeepsRunning) {
 
 TEST(SdlJoystick, OnlyOneInstanceAtATime) {
   {
-    Opened<SdlJoystick> first = SdlJoystick::open(stick_config("Contour"));
+    util::Result<std::unique_ptr<SdlJoystick>> first = SdlJoystick::open(stick_config("Contour"));
     ASSERT_TRUE(first.ok()) << first.error();
-    const Opened<SdlJoystick> second = SdlJoystick::open(stick_config("Contour"));
+    const util::Result<std::unique_ptr<SdlJoystick>> second =
+        SdlJoystick::open(stick_config("Contour"));
     EXPECT_FALSE(second.ok());
     EXPECT_EQ(second.error(), "joystick: another SdlJoystick exists; SDL allows one per process");
   }
   // The slot is free once the first is gone.
-  Opened<SdlJoystick> again = SdlJoystick::open(stick_config("Contour"));
+  util::Result<std::unique_ptr<SdlJoystick>> again = SdlJoystick::open(stick_config("Contour"));
   ASSERT_TRUE(again.ok()) << again.error();
   EXPECT_FALSE(again.take()->latest().connected);
 }
 
 std::string config_error(const SdlJoystickOptions& c) {
-  const Opened<SdlJoystick> opened = SdlJoystick::open(c);
+  const util::Result<std::unique_ptr<SdlJoystick>> opened = SdlJoystick::open(c);
   return opened.ok() ? "(accepted)" : opened.error();
 }
 

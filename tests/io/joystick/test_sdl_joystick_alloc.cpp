@@ -21,7 +21,7 @@ TEST(SdlJoystickAlloc, LatestAndStatusDoNotAllocate) {
   SdlJoystickOptions c;
   c.source = JoystickSource::script;
   c.script = {{0.0, 0.3, -0.3, true}};
-  Opened<SdlJoystick> opened = SdlJoystick::open(c);
+  util::Result<std::unique_ptr<SdlJoystick>> opened = SdlJoystick::open(c);
   ASSERT_TRUE(opened.ok()) << opened.error();
   const std::unique_ptr<SdlJoystick> owned = opened.take();
   SdlJoystick& js = *owned;  // the pump thread keeps publishing while the loop below reads

@@ -149,8 +149,22 @@ TEST(SdlJoystickScript, AHandHeldStickReadsAtOnceWhateverTheRunTime) {
   EXPECT_EQ(s.jx, 1.0);
 }
 
+TEST(SdlJoystickScript, PlaysOnTheHighestIndicesSdlNumbers) {
+  SdlJoystickOptions c = script_config();
+  c.axis_x = max_sdl_control_index;  // the script device gets 256 axes and 256 buttons
+  c.axis_y = max_sdl_control_index - 1;
+  c.enable_button = max_sdl_control_index;
+  c.reset_button = max_sdl_control_index - 1;
+  JoystickRig rig(c);
+  const JoystickState s = at(rig.js, 1.0);
+  EXPECT_TRUE(s.connected);
+  EXPECT_EQ(s.jx, 1.0);
+  EXPECT_EQ(s.jy, -1.0);
+  EXPECT_TRUE(s.enable);
+}
+
 TEST(SdlJoystickScript, StopLeavesTheJoystickDisconnected) {
-  Opened<SdlJoystick> opened = SdlJoystick::open(script_config());
+  util::Result<std::unique_ptr<SdlJoystick>> opened = SdlJoystick::open(script_config());
   ASSERT_TRUE(opened.ok()) << opened.error();
   const std::unique_ptr<SdlJoystick> js = opened.take();
   EXPECT_TRUE(js->latest().connected);

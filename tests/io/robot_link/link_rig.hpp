@@ -28,9 +28,9 @@ inline RobotLinkOptions loopback_config(std::uint16_t port) {
 
 /// The link for `options`, which the test expects to open.
 inline std::unique_ptr<AsioRobotLink> open_link(const RobotLinkOptions& options) {
-  Opened<AsioRobotLink> opened = AsioRobotLink::open(options);
+  util::Result<std::unique_ptr<AsioRobotLink>> opened = AsioRobotLink::open(options);
   EXPECT_TRUE(opened.ok()) << opened.error();
-  return opened.take();
+  return opened.ok() ? opened.take() : nullptr;
 }
 
 /// Drives the link (wait_status in 5 ms slices) until ready() or `guard` real time has passed.

@@ -71,7 +71,7 @@ void deliver(FakeRobotServer& robot, AsioRobotLink& link, const protocol::Status
 }
 
 std::string open_error(const RobotLinkOptions& c) {
-  Opened<AsioRobotLink> opened = AsioRobotLink::open(c);
+  util::Result<std::unique_ptr<AsioRobotLink>> opened = AsioRobotLink::open(c);
   EXPECT_FALSE(opened.ok()) << "opened where it should have failed";
   return opened.error();
 }

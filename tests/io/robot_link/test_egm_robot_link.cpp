@@ -38,9 +38,9 @@ struct Rig {
   fakes::FakeEgmRobot robot;
 
   explicit Rig(EgmLinkOptions o = loopback_options()) {
-    Opened<EgmRobotLink> opened = EgmRobotLink::open(o, model);
+    util::Result<std::unique_ptr<EgmRobotLink>> opened = EgmRobotLink::open(o, model);
     EXPECT_TRUE(opened.ok()) << opened.error();
-    link = opened.take();
+    if (opened.ok()) link = opened.take();
     robot.set_target_port(link->local_port());
   }
 
@@ -323,7 +323,7 @@ TEST(EgmRobotLink, BadOptionsAndABusyPortAreOneClearMessage) {
   o = loopback_options();
   o.host = "no-such-host.invalid";
   EXPECT_NE(EgmRobotLink::open(o, model).error().find("cannot resolve"), std::string::npos);
-  Opened<EgmRobotLink> first = EgmRobotLink::open(loopback_options(), model);
+  util::Result<std::unique_ptr<EgmRobotLink>> first = EgmRobotLink::open(loopback_options(), model);
   ASSERT_TRUE(first.ok());
   const std::unique_ptr<EgmRobotLink> held = first.take();
   o = loopback_options();

@@ -48,7 +48,7 @@ TEST(EgmRobotLinkAlloc, NoHeapCallInAThousandCyclesNorOnTheFaultPaths) {
   o.host = "127.0.0.1";
   o.port = 0;
   o.timeout_s = 0.5;  // long enough that a busy machine does not end the session
-  Opened<EgmRobotLink> opened = EgmRobotLink::open(o, model);
+  util::Result<std::unique_ptr<EgmRobotLink>> opened = EgmRobotLink::open(o, model);
   ASSERT_TRUE(opened.ok()) << opened.error();
   const std::unique_ptr<EgmRobotLink> owned = opened.take();
   EgmRobotLink& link = *owned;

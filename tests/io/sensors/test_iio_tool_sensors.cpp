@@ -47,13 +47,13 @@ void add_adc(SysfsTree& tree, unsigned n, const std::string& name) {
 }
 
 std::unique_ptr<IioToolSensors> open_ok(const IioSensorOptions& c) {
-  Opened<IioToolSensors> result = IioToolSensors::open(c);
+  util::Result<std::unique_ptr<IioToolSensors>> result = IioToolSensors::open(c);
   if (!result.ok()) ADD_FAILURE() << "open failed: " << result.error();
-  return result.take();
+  return result.ok() ? result.take() : nullptr;
 }
 
 std::string open_error(const IioSensorOptions& c) {
-  Opened<IioToolSensors> result = IioToolSensors::open(c);
+  util::Result<std::unique_ptr<IioToolSensors>> result = IioToolSensors::open(c);
   if (!result.ok()) return result.error();
   ADD_FAILURE() << "open succeeded where it should have failed";
   return "";
@@ -262,6 +262,18 @@ TEST(IioToolSensors, ChannelFileMissingAtOpen) {
   c.theta_x.index = 5;
   EXPECT_EQ(open_error(c), "sensors.channels.theta_x: " + tree.root() +
                                "/iio:device0/in_voltage5_raw: No such file or directory");
+}
+
+TEST(IioToolSensors, AChannelIndexBeyondWhatIioNumbersIsRefusedBeforeAnyFile) {
+  SysfsTree tree;
+  add_adc(tree, 0, "ads1015");
+  IioSensorOptions c = sensors_config(tree, "0");
+  c.theta_y.index = max_iio_channel + 1u;
+  EXPECT_EQ(open_error(c), "sensors.channels.theta_y.index: 2147483648; allowed: 0 .. 2147483647");
+  // The highest index is a file name like any other.
+  c.theta_y.index = max_iio_channel;
+  EXPECT_EQ(open_error(c), "sensors.channels.theta_y: " + tree.root() +
+                               "/iio:device0/in_voltage2147483647_raw: No such file or directory");
 }
 
 TEST(IioToolSensors, ScaleMissing) {

@@ -42,7 +42,7 @@ TEST(IioToolSensors, ThousandReadsAllocateNothing) {
   c.dz.index = 0;
   c.theta_x.index = 1;
   c.theta_y.index = 2;
-  Opened<IioToolSensors> opened = IioToolSensors::open(c);
+  util::Result<std::unique_ptr<IioToolSensors>> opened = IioToolSensors::open(c);
   ASSERT_TRUE(opened.ok()) << opened.error();
   const std::unique_ptr<IioToolSensors> device = opened.take();
   IioToolSensors& sensors = *device;

@@ -2,11 +2,11 @@
 // errors, and the edge classification through EdgeBurstDetector (the same code FakeSync runs in
 // test_fake_sync). The edge path itself (request, wait, read, timestamps, bursts, errors) runs
 // against a scripted libgpiod in test_gpiod_sync_edges.cpp.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <string>
-#include <variant>
 
 #include "contourd/io/gpiod_sync.hpp"
 
@@ -19,7 +19,7 @@ std::string open_error(const std::string& chip, unsigned line) {
   GpioSyncOptions c;
   c.chip = chip;
   c.line = line;
-  Opened<GpiodSync> result = GpiodSync::open(c, 0.150);
+  util::Result<std::unique_ptr<GpiodSync>> result = GpiodSync::open(c, 0.150);
   if (!result.ok()) return result.error();
   ADD_FAILURE() << "GPIO chip '" << chip << "' opened; this test needs it not to exist";
   return "";
@@ -39,6 +39,13 @@ TEST(GpiodSync, NonexistentChipByPathAndByNumber) {
   EXPECT_EQ(open_error("/dev/gpiochip97", 0),
             "sync.gpio.chip: cannot open GPIO chip '/dev/gpiochip97'" + tail);
   EXPECT_EQ(open_error("97", 0), "sync.gpio.chip: cannot open GPIO chip '97'" + tail);
+}
+
+TEST(GpiodSync, ALineBeyondWhatAChipCanHaveIsRefusedBeforeTheChipIsOpened) {
+  EXPECT_EQ(open_error("contourd-no-such-chip", max_gpio_line + 1),
+            "sync.gpio.line: 65535; allowed: 0 .. 65534");
+  EXPECT_THAT(open_error("contourd-no-such-chip", max_gpio_line),
+              ::testing::StartsWith("sync.gpio.chip: cannot open"));
 }
 
 TEST(SyncMinEdgeInterval, DefaultsToHalfThePeriod) {

@@ -28,7 +28,7 @@ class GpiodSyncEdges : public ::testing::Test {
     o.chip = "gpiochip0";
     o.line = line;
     o.min_interval_s = min_interval_s;
-    Opened<GpiodSync> opened = GpiodSync::open(o, period_s);
+    util::Result<std::unique_ptr<GpiodSync>> opened = GpiodSync::open(o, period_s);
     EXPECT_TRUE(opened.ok()) << opened.error();
     return opened.ok() ? opened.take() : nullptr;
   }
@@ -37,7 +37,7 @@ class GpiodSyncEdges : public ::testing::Test {
     GpioSyncOptions o;
     o.chip = "gpiochip0";
     o.line = line;
-    Opened<GpiodSync> opened = GpiodSync::open(o, 0.150);
+    util::Result<std::unique_ptr<GpiodSync>> opened = GpiodSync::open(o, 0.150);
     EXPECT_FALSE(opened.ok());
     return opened.ok() ? "" : opened.error();
   }

@@ -91,7 +91,7 @@ TEST(TimerSync, CallerLateByLessThanAPeriodGetsThatTick) {
 }
 
 TEST(TimerSync, RejectsANonPositivePeriod) {
-  Opened<TimerSync> zero = TimerSync::open(0.0);
+  util::Result<std::unique_ptr<TimerSync>> zero = TimerSync::open(0.0);
   EXPECT_FALSE(zero.ok());
   EXPECT_EQ(zero.error(), "sync.source: timer: period 0.000000 s must be positive");
   EXPECT_FALSE(TimerSync::open(-0.004).ok());

@@ -8,8 +8,9 @@
 // Both are validated completely before use, with file:line:column messages; every key is required
 // (the files document each value), so the structs below carry no defaults of their own.
 #include <cstdint>
-#include <optional>
 #include <string>
+
+#include "contourd/util/result.hpp"
 
 namespace contourd::cell {
 
@@ -95,13 +96,8 @@ struct ToolModel {
   PhysicsParams physics;
 };
 
-template <class T>
-struct ParamsLoad {
-  std::optional<T> params;
-  std::string errors;
-};
-
-ParamsLoad<CellPreset> load_preset(const std::string& path);
-ParamsLoad<ToolModel> load_tool_model(const std::string& path);
+/// The file's parameters, or every error found, one "file:line:column: key: message" per line.
+util::Result<CellPreset> load_preset(const std::string& path);
+util::Result<ToolModel> load_tool_model(const std::string& path);
 
 }  // namespace contourd::cell

@@ -10,10 +10,10 @@
 #include <array>
 #include <memory>
 #include <string>
-#include <variant>
 
 #include "contourd/cell/sim/adc.hpp"
 #include "contourd/cell/sim/cell_params.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::cell {
 
@@ -21,9 +21,9 @@ inline constexpr const char* adc_device_name = "contour-cell-adc";
 
 class SysfsWriter {
  public:
-  using CreateResult = std::variant<std::unique_ptr<SysfsWriter>, std::string>;
   /// Creates <root>/iio:device0 (and root) and writes name and scale.
-  static CreateResult create(const std::string& root, const SensorParams& params);
+  static util::Result<std::unique_ptr<SysfsWriter>> create(const std::string& root,
+                                                           const SensorParams& params);
   ~SysfsWriter();
   SysfsWriter(const SysfsWriter&) = delete;
   SysfsWriter& operator=(const SysfsWriter&) = delete;

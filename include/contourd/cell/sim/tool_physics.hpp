@@ -4,11 +4,11 @@
 // and out are in the robot base frame, mm. No allocation after create().
 #include <memory>
 #include <string>
-#include <variant>
 
 #include "contourd/cell/geometry/pose.hpp"
 #include "contourd/cell/sim/cell_params.hpp"
 #include "contourd/cell/sim/surface.hpp"
+#include "contourd/util/result.hpp"
 
 struct mjModel_;
 struct mjData_;
@@ -30,9 +30,10 @@ struct PlateContact {
 
 class ToolPhysics {
  public:
-  using CreateResult = std::variant<std::unique_ptr<ToolPhysics>, std::string>;
   /// Builds the model for `surface` with the robot flange at `flange`.
-  static CreateResult create(const Surface& surface, const ToolModel& model, const Pose& flange);
+  static util::Result<std::unique_ptr<ToolPhysics>> create(const Surface& surface,
+                                                           const ToolModel& model,
+                                                           const Pose& flange);
 
   ~ToolPhysics();
   ToolPhysics(const ToolPhysics&) = delete;

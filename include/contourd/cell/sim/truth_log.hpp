@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <variant>
 
 #include "contourd/cell/geometry/pose.hpp"
 #include "contourd/cell/sim/adc.hpp"
 #include "contourd/cell/sim/step_truth.hpp"
+#include "contourd/util/result.hpp"
 
 namespace contourd::cell {
 
@@ -40,8 +40,7 @@ struct TruthRow {
 
 class TruthLog {
  public:
-  using CreateResult = std::variant<std::unique_ptr<TruthLog>, std::string>;
-  static CreateResult create(const std::string& path);
+  static util::Result<std::unique_ptr<TruthLog>> create(const std::string& path);
   ~TruthLog();
   TruthLog(const TruthLog&) = delete;
   TruthLog& operator=(const TruthLog&) = delete;
