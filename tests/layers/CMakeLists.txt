@@ -1,5 +1,6 @@
 # The dependency graph between rooms (tools/layers.txt), held to the sources, the link lines and
-# the README's map; and proof on a scratch tree that the check catches a wrong-way include.
+# the README's map, and the one start-up error shape (util::Result); and proof on scratch trees
+# that the check catches a wrong-way include and each other start-up error shape.
 add_test(NAME layers.check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check-layers)
 add_test(NAME layers.check_catches_violations
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.py ${CMAKE_SOURCE_DIR})

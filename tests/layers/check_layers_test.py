@@ -1,7 +1,9 @@
 """tools/check-layers on scratch trees: it passes a tree that follows its graph and names each
 kind of violation (a wrong-way include, a climbing include, another folder's header by its bare
 name, a wrong-way link, a cycle, a folder that is no room, a stale README map) with the file and
-line, rooms inside another room's folder (the cell's) included."""
+line, rooms inside another room's folder (the cell's) included; and each start-up error shape
+that is not util::Result (a variant result, a std::string& error out-parameter, a throw), but
+not std::logic_error, not words in comments or strings, not the RAPID engine's own errors."""
 import os
 import shutil
 import subprocess
@@ -193,6 +195,80 @@ class NestedRooms(unittest.TestCase):
         status, out = self.tree.check()
         self.assertEqual(status, 1)
         self.assertIn('src/cell/main.cpp:1: #include "contourd/cell/pose.hpp" names no room', out)
+
+
+class StartupErrors(unittest.TestCase):
+    """Every fallible start-up path returns util::Result: the other shapes fail, by file and line."""
+
+    def setUp(self):
+        self.tree = ScratchTree()
+        self.addCleanup(self.tree.remove)
+
+    def failing(self, text, path="src/io/link.cpp"):
+        self.tree.write(path, '#include "contourd/io/link.hpp"\n' + text)
+        status, out = self.tree.check()
+        self.assertEqual(status, 1, out)
+        return out
+
+    def test_a_variant_of_a_unique_ptr_fails(self):
+        out = self.failing("struct Link;\nusing OpenResult =\n"
+                           "    std::variant<std::unique_ptr<Link>, std::string>;\n")
+        self.assertIn("src/io/link.cpp:4: a variant<std::unique_ptr<Link>, std::string> result; "
+                      "return util::Result", out)
+
+    def test_a_variant_of_a_unique_ptr_and_an_error_struct_fails(self):
+        out = self.failing("std::variant<std::unique_ptr<Cell>, CreateError> create();\n",
+                           "include/contourd/io/link.hpp")
+        self.assertIn("include/contourd/io/link.hpp:2: a variant<std::unique_ptr<Cell>, "
+                      "CreateError> result", out)
+
+    def test_a_variant_ending_in_a_message_fails(self):
+        out = self.failing("std::variant<std::vector<std::pair<int, std::string>>, std::string> "
+                           "list(const std::string& root);\n")
+        self.assertIn("src/io/link.cpp:2: a variant<std::vector<std::pair<int, std::string>>, "
+                      "std::string> result", out)
+
+    def test_a_string_error_out_parameter_fails(self):
+        out = self.failing("bool resolve(const std::string& host, std::string& error);\n"
+                           "bool find(std::string &path, std::string *why);\n"
+                           "void env(std::string& warning);\n")
+        self.assertIn("src/io/link.cpp:2: a std::string out-parameter 'error'", out)
+        self.assertIn("src/io/link.cpp:3: a std::string out-parameter 'why'", out)
+        self.assertIn("src/io/link.cpp:4: a std::string out-parameter 'warning'", out)
+        self.assertNotIn("'path'", out)
+
+    def test_a_throw_fails(self):
+        out = self.failing("Link::Link() {\n  if (!ok) throw std::runtime_error(\"no link\");\n}\n"
+                           "void again() { throw; }\n")
+        self.assertIn("src/io/link.cpp:3: a throw; return util::Result", out)
+        self.assertIn("src/io/link.cpp:5: a throw", out)
+
+    def test_a_logic_error_words_and_const_references_pass(self):
+        self.tree.write("src/io/link.cpp",
+                        '#include "contourd/io/link.hpp"\n'
+                        "// operator++ would throw on a read error; variant<std::unique_ptr<X>, s>\n"
+                        "/* std::string& error */\n"
+                        "void f(const std::string& error) {\n"
+                        '  log("throw std::runtime_error(x), std::string& error");\n'
+                        "  if (twice) throw std::logic_error(\"called from the pump thread\");\n"
+                        "  std::rethrow_exception(e);\n"
+                        "}\n"
+                        "std::variant<Sine, Profile, Grid> shape;\n"
+                        "std::variant<double, std::string, Record> value;\n")
+        status, out = self.tree.check()
+        self.assertEqual(status, 0, out)
+
+    def test_the_rapid_engine_raises_its_own_errors(self):
+        t = self.tree
+        t.write("tools/layers.txt", NESTED)
+        t.write("include/contourd/cell/geometry/pose.hpp", "#pragma once\n")
+        t.write("src/cell/rapid/errors.cpp", "void raise() { throw RapidError(41); }\n")
+        t.write("src/cell/main.cpp", "int main() { throw 1; }\n")
+        t.write("README.md", "# map\n" + t.rendered_map())
+        status, out = t.check()
+        self.assertEqual(status, 1, out)
+        self.assertIn("src/cell/main.cpp:1: a throw", out)
+        self.assertNotIn("src/cell/rapid", out)
 
 
 if __name__ == "__main__":
