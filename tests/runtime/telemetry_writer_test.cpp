@@ -233,6 +233,17 @@ TEST_F(TelemetryWriterFiles, ARotationThatFailsKeepsWritingWithinTheLimit) {
   expect_newest_rows_within(limit, n);
 }
 
+TEST_F(TelemetryWriterFiles, ACsvThatCannotBeOpenedIsOneMessageNamingTheKeyAndThePath) {
+  TelemetryChannel channel(16);
+  const std::string nowhere = dir_ + "/missing/run.csv";
+  const util::Result<std::unique_ptr<TelemetryWriter>> opened =
+      TelemetryWriter::open(channel, nowhere);
+  ASSERT_FALSE(opened.ok());
+  EXPECT_EQ(opened.error(), "telemetry.csv_path: " + nowhere +
+                                ": cannot open for writing: No such file or directory");
+  EXPECT_EQ(names(), std::set<std::string>{}) << "nothing created";
+}
+
 TEST_F(TelemetryWriterFiles, ADeviceIsNeverRotated) {
   // Through a symlink in the temp dir, so that a bug would rename the link, not /dev/null.
   fs::create_symlink("/dev/null", csv_);
