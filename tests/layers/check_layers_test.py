@@ -198,7 +198,7 @@ class NestedRooms(unittest.TestCase):
 
 
 class StartupErrors(unittest.TestCase):
-    """Every fallible start-up path returns util::Result: the other shapes fail, by file and line."""
+    """Every fallible start-up path returns util::Result: other shapes fail, by file and line."""
 
     def setUp(self):
         self.tree = ScratchTree()
@@ -239,14 +239,16 @@ class StartupErrors(unittest.TestCase):
 
     def test_a_throw_fails(self):
         out = self.failing("Link::Link() {\n  if (!ok) throw std::runtime_error(\"no link\");\n}\n"
-                           "void again() { throw; }\n")
+                           "void again() { throw; }\n"
+                           "long f() { long n = 1'000; if (late) throw Late(n); return n; }\n")
         self.assertIn("src/io/link.cpp:3: a throw; return util::Result", out)
         self.assertIn("src/io/link.cpp:5: a throw", out)
+        self.assertIn("src/io/link.cpp:6: a throw", out)
 
     def test_a_logic_error_words_and_const_references_pass(self):
         self.tree.write("src/io/link.cpp",
                         '#include "contourd/io/link.hpp"\n'
-                        "// operator++ would throw on a read error; variant<std::unique_ptr<X>, s>\n"
+                        "// operator++ would throw; variant<std::unique_ptr<X>, s>\n"
                         "/* std::string& error */\n"
                         "void f(const std::string& error) {\n"
                         '  log("throw std::runtime_error(x), std::string& error");\n'
