@@ -109,8 +109,8 @@ class ShippedModule : private ProgramOutput {
     setup.module_path = test::source_path("rapid/ContourServer.mod");
     setup.log = nullptr;
     auto loaded = RapidController::load(setup, motion_, *this, [] { return 0.0; });
-    if (auto* e = std::get_if<std::string>(&loaded)) throw std::runtime_error(*e);
-    controller_ = std::move(std::get<0>(loaded));
+    if (!loaded.ok()) throw std::runtime_error(loaded.error());
+    controller_ = loaded.take();
   }
   double constant(const std::string& name) const {
     const rapid::Value* v = controller_->engine().data(name);
@@ -170,9 +170,9 @@ TEST(DaemonCompat, EveryScenariosDaemonConfigurationLoads) {
        std::filesystem::directory_iterator(test::source_path("tools/scenarios"))) {
     if (entry.path().extension() != ".yaml") continue;
     SCOPED_TRACE(entry.path().string());
-    const ScenarioLoad loaded = load_scenario(entry.path().string());
-    ASSERT_TRUE(loaded.scenario) << loaded.errors;
-    const Scenario& sc = *loaded.scenario;
+    const util::Result<Scenario> loaded = load_scenario(entry.path().string());
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    const Scenario& sc = loaded.value();
     const config::Config c = load_cell(to_string(sc.preset), scenario_layers(sc));
     const CellPreset timing = test::shipped_preset(to_string(sc.preset));
     EXPECT_DOUBLE_EQ(c.cycle.period_s, timing.robot.cycle_s);
@@ -203,12 +203,14 @@ TEST(DaemonCompat, TheDaemonsIioReaderReadsTheCellsSensors) {
   sensors.sysfs_root = dir.file("sysfs");
   SensorParams params = test::shipped_tool().sensors;
   params.noise_counts_rms = 0.0;
-  auto writer = std::move(std::get<0>(SysfsWriter::create(sensors.sysfs_root, params)));
+  auto created = SysfsWriter::create(sensors.sysfs_root, params);
+  ASSERT_TRUE(created.ok()) << created.error();
+  const std::unique_ptr<SysfsWriter> writer = created.take();
   Adc adc(params, 1);
   const JointPositions joints{-3.2, 4.5, -7.25};
   ASSERT_TRUE(writer->write(adc.sample(joints)));
 
-  io::Opened<io::IioToolSensors> opened = io::IioToolSensors::open(sensors);
+  util::Result<std::unique_ptr<io::IioToolSensors>> opened = io::IioToolSensors::open(sensors);
   ASSERT_TRUE(opened.ok()) << opened.error();
   const std::unique_ptr<io::IioToolSensors> sensors_device = opened.take();
   io::IioToolSensors& reader = *sensors_device;

@@ -72,7 +72,11 @@ class TelemetryWriterFiles : public ::testing::Test {
       r.seq = static_cast<std::uint32_t>(c);
       channel.push(r);
     }
-    TelemetryWriter writer(channel, csv_, milliseconds(1), nullptr, rotation);
+    util::Result<std::unique_ptr<TelemetryWriter>> opened =
+        TelemetryWriter::open(channel, csv_, milliseconds(1), nullptr, rotation);
+    EXPECT_TRUE(opened.ok()) << opened.error();
+    if (!opened.ok()) return Run{};
+    TelemetryWriter& writer = *opened.value();
     writer.stop();  // writes everything still queued
     return Run{writer.rows_written(), writer.rows_lost(), writer.rotations(),
                writer.rotation_errors(), channel.dropped_records()};
@@ -227,6 +231,17 @@ TEST_F(TelemetryWriterFiles, ARotationThatFailsKeepsWritingWithinTheLimit) {
   EXPECT_TRUE(fs::is_directory(rotated(1)));
   EXPECT_EQ(names(), (std::set<std::string>{"run.csv", "run.csv.1"}));
   expect_newest_rows_within(limit, n);
+}
+
+TEST_F(TelemetryWriterFiles, ACsvThatCannotBeOpenedIsOneMessageNamingTheKeyAndThePath) {
+  TelemetryChannel channel(16);
+  const std::string nowhere = dir_ + "/missing/run.csv";
+  const util::Result<std::unique_ptr<TelemetryWriter>> opened =
+      TelemetryWriter::open(channel, nowhere);
+  ASSERT_FALSE(opened.ok());
+  EXPECT_EQ(opened.error(), "telemetry.csv_path: " + nowhere +
+                                ": cannot open for writing: No such file or directory");
+  EXPECT_EQ(names(), std::set<std::string>{}) << "nothing created";
 }
 
 TEST_F(TelemetryWriterFiles, ADeviceIsNeverRotated) {
