@@ -12,6 +12,6 @@ function(contourd_test name)
 endfunction()
 
 foreach(dir fakes util control prediction safety config protocol io runtime hmi daemon rapid cell
-            soak bench harness fuzz layers package docs)
+            soak bench harness fuzz layers package docs style)
   add_subdirectory(${dir})
 endforeach()

@@ -16,5 +16,5 @@ target_compile_definitions(contourd_fakes PUBLIC CONTOURD_BINARY_DIR="${CMAKE_BI
 
 # main() of every test executable (tests/CMakeLists.txt, contourd_test): GoogleTest's, with the
 # machine's load printed after a failed test.
-add_library(contourd_test_main STATIC test_main.cpp)
+add_library(contourd_test_main STATIC gtest_main.cpp)
 target_link_libraries(contourd_test_main PUBLIC contourd_failure_context GTest::gtest)

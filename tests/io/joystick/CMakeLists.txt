@@ -1,10 +1,10 @@
-contourd_test(test_sdl_joystick
-  test_joystick_script.cpp test_script_pacer.cpp test_sdl_joystick.cpp
-  test_sdl_joystick_script.cpp
+contourd_test(sdl_joystick_test
+  joystick_script_test.cpp script_pacer_test.cpp sdl_joystick_test.cpp
+  sdl_joystick_script_test.cpp
   LIBS contourd_io SDL2::SDL2)
 # Its own executable: it replaces the global operator new to count allocations.
-contourd_test(test_sdl_joystick_alloc test_sdl_joystick_alloc.cpp
+contourd_test(sdl_joystick_alloc_test sdl_joystick_alloc_test.cpp
   LIBS contourd_io contourd_fakes SDL2::SDL2)
 # SdlVirtualJoystick (plugging sticks) is private to the io room.
-target_include_directories(test_sdl_joystick PRIVATE ${CMAKE_SOURCE_DIR}/src/io)
-target_include_directories(test_sdl_joystick_alloc PRIVATE ${CMAKE_SOURCE_DIR}/src/io)
+target_include_directories(sdl_joystick_test PRIVATE ${CMAKE_SOURCE_DIR}/src/io)
+target_include_directories(sdl_joystick_alloc_test PRIVATE ${CMAKE_SOURCE_DIR}/src/io)

@@ -1,4 +1,4 @@
-contourd_test(test_iio_tool_sensors test_iio_tool_sensors.cpp LIBS contourd_io contourd_fakes)
+contourd_test(iio_tool_sensors_test iio_tool_sensors_test.cpp LIBS contourd_io contourd_fakes)
 # Its own executable: it replaces the global operator new to count allocations.
-contourd_test(test_iio_tool_sensors_alloc test_iio_tool_sensors_alloc.cpp
+contourd_test(iio_tool_sensors_alloc_test iio_tool_sensors_alloc_test.cpp
   LIBS contourd_io contourd_fakes)

@@ -1,7 +1,7 @@
 // The real GpiodSync against a scripted libgpiod (scripted_libgpiod.hpp, linked in place of the
 // library): the request, the wait with its deadline and signals, the read of every pending
 // event, the kernel timestamps, bursts, more events than one read takes, errors and a vanished
-// chip, and the clean-up. test_gpiod_sync.cpp runs the real library's open errors.
+// chip, and the clean-up. gpiod_sync_test.cpp runs the real library's open errors.
 #include <gtest/gtest.h>
 
 #include <cerrno>

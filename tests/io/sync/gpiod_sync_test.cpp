@@ -1,7 +1,7 @@
 // GpiodSync against the real libgpiod: the machine has no GPIO chip, so these are its open
 // errors, and the edge classification through EdgeBurstDetector (the same code FakeSync runs in
 // test_fake_sync). The edge path itself (request, wait, read, timestamps, bursts, errors) runs
-// against a scripted libgpiod in test_gpiod_sync_edges.cpp.
+// against a scripted libgpiod in gpiod_sync_edges_test.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
