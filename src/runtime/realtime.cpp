@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string_view>
+#include "contourd/util/sanitizers.hpp"
 
 namespace contourd::runtime {
 namespace {
@@ -32,7 +33,7 @@ std::string errno_text(int err) { return std::strerror(err); }
 // and data of shared objects outside cycle_libraries. Mappings made later (none in the cycle)
 // are locked as they are touched.
 int lock_memory_for_the_cycle() {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(CONTOURD_ASAN) || defined(CONTOURD_TSAN)
   // A sanitizer's shadow memory is terabytes of reserved anonymous mappings: populating them
   // would exhaust the machine. Sanitizer builds run unlocked.
   return EOPNOTSUPP;

@@ -30,6 +30,7 @@ if(CONTOURD_BUILD_BENCH)
     COMMAND ${CMAKE_SOURCE_DIR}/tools/bench --quick --build-dir ${CMAKE_BINARY_DIR}
             --out ${CMAKE_BINARY_DIR}/bench-quick)
   set_tests_properties(bench.quick PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  contourd_slow(bench.quick)
 endif()
 
 # tools/bench's own helpers (Debian's Python, standard library): the report checker that

@@ -52,9 +52,11 @@ add_test(NAME cell.paper_experiments
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.py
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(cell.paper_experiments PROPERTIES TIMEOUT 600)
+contourd_slow(cell.paper_experiments)
 
 # The predictive mode against the paper's law (src/control/README.md), from the same ground truth.
 add_test(NAME cell.predictive_experiments
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/predictive_experiments_test.py
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(cell.predictive_experiments PROPERTIES TIMEOUT 600)
+contourd_slow(cell.predictive_experiments)

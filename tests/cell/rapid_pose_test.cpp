@@ -13,11 +13,11 @@
 namespace contourd::cell {
 namespace {
 
-constexpr double tol = 1e-12;
+constexpr double exact_tol = 1e-12;
 const double c45 = std::sqrt(0.5);
 
 /// q and -q are the same rotation: compare with the sign that makes them closest.
-void expect_orient(const Orient& got, const Orient& want, double t = tol) {
+void expect_orient(const Orient& got, const Orient& want, double t = exact_tol) {
   const double dot = got.q1 * want.q1 + got.q2 * want.q2 + got.q3 * want.q3 + got.q4 * want.q4;
   const double s = dot < 0.0 ? -1.0 : 1.0;
   EXPECT_NEAR(got.q1, s * want.q1, t);
@@ -26,7 +26,7 @@ void expect_orient(const Orient& got, const Orient& want, double t = tol) {
   EXPECT_NEAR(got.q4, s * want.q4, t);
 }
 
-void expect_vec(const Vec3& got, const Vec3& want, double t = tol) {
+void expect_vec(const Vec3& got, const Vec3& want, double t = exact_tol) {
   EXPECT_NEAR(got.x(), want.x(), t);
   EXPECT_NEAR(got.y(), want.y(), t);
   EXPECT_NEAR(got.z(), want.z(), t);
@@ -60,10 +60,10 @@ TEST(RapidOrient, RotationMatrixColumnsAreTheTurnedAxes) {
   const Mat3 r = rotation_matrix({0.5, 0.5, 0.5, 0.5});
   Mat3 want;
   want << 0, 0, 1, 1, 0, 0, 0, 1, 0;
-  EXPECT_LT((r - want).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((r - want).cwiseAbs().maxCoeff(), exact_tol);
   Mat3 down;
   down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  EXPECT_LT((rotation_matrix(tool_down) - down).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((rotation_matrix(tool_down) - down).cwiseAbs().maxCoeff(), exact_tol);
 }
 
 TEST(RapidOrient, NOrientScalesToUnitLength) {

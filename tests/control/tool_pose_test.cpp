@@ -9,12 +9,12 @@
 namespace contourd::control {
 namespace {
 
-constexpr double tol = 1e-9;
+constexpr double pose_tol = 1e-9;
 
 void expect_vec(const Vec3& actual, const Vec3& expected) {
-  EXPECT_NEAR(actual.x(), expected.x(), tol);
-  EXPECT_NEAR(actual.y(), expected.y(), tol);
-  EXPECT_NEAR(actual.z(), expected.z(), tol);
+  EXPECT_NEAR(actual.x(), expected.x(), pose_tol);
+  EXPECT_NEAR(actual.y(), expected.y(), pose_tol);
+  EXPECT_NEAR(actual.z(), expected.z(), pose_tol);
 }
 
 void expect_rotation(const Eigen::Quaterniond& q, const Mat3& expected) {

@@ -10,6 +10,15 @@
 // SDL's pump thread) may allocate as they like and are not counted.
 #include <cerrno>
 #include <cstddef>
+#include <cstdlib>
+#if defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
+// Clang's <mm_malloc.h> (which Eigen's SIMD headers include) declares posix_memalign without
+// glibc's noexcept; after this file's definition that is an error, before it (beside glibc's own
+// declaration, both system headers) it is not.
+#include <mm_malloc.h>
+#endif
+
+#include "contourd/util/sanitizers.hpp"
 
 namespace contourd::fakes::heap {
 
@@ -30,7 +39,7 @@ inline void note_free() {
 
 }  // namespace contourd::fakes::heap
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(CONTOURD_ASAN) || defined(CONTOURD_TSAN)
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
                                                                              std::size_t),
                                                          void (*free_hook)(const volatile void*));

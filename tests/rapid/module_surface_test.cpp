@@ -16,16 +16,12 @@
 #include "rapid/ast.hpp"
 #include "rapid/lexer.hpp"
 #include "rapid/parser.hpp"
+#include "rapid_consistency.hpp"
 
 namespace contourd::rapid_check {
 namespace {
 
 namespace r = contourd::cell::rapid;
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 /// A list file: one name per line, '#' starts a comment; names are case-insensitive.
 std::set<std::string> listed_names(const std::string& file) {

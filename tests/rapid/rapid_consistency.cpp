@@ -27,11 +27,6 @@ std::string show(double v) {
   return out.str();
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string where(const r::Stmt& s) { return "line " + std::to_string(s.pos.line) + ": "; }
 
 /// The module as the engine loaded it (for the CONSTs' values) and its syntax tree (for the
@@ -303,6 +298,11 @@ void check_receive(const Module& m, const ProtocolExpectations& expected,
 }
 
 }  // namespace
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
 
 ProtocolExpectations expectations_from_frames_hpp() {
   namespace c = p::command_offset;

@@ -44,4 +44,7 @@ ProtocolExpectations expectations_from_frames_hpp();
 std::vector<std::string> check_consistency(std::string_view module_source,
                                            const ProtocolExpectations& expected);
 
+/// `s` in lower case: RAPID names are case-insensitive.
+std::string lower(std::string s);
+
 }  // namespace contourd::rapid_check

@@ -13,7 +13,7 @@ CommandLimits box_10mm() {
   return s;
 }
 
-protocol::CommandFrame step(float dx, float dy, float dz, float rx = 0, float ry = 0) {
+protocol::CommandFrame frame_step(float dx, float dy, float dz, float rx = 0, float ry = 0) {
   protocol::CommandFrame f{};
   f.ddx_mm = dx;
   f.ddy_mm = dy;
@@ -26,14 +26,14 @@ protocol::CommandFrame step(float dx, float dy, float dz, float rx = 0, float ry
 TEST(WorkspaceBox, HoldsTranslationAtTheBoxAndLetsTheOperatorBackIn) {
   WorkspaceBox box(box_10mm());
   for (int i = 0; i < 4; ++i) {
-    auto f = step(3, 0, 0);
+    auto f = frame_step(3, 0, 0);
     EXPECT_EQ(box.admit(f), i < 3) << i;  // 3, 6, 9 inside; 12 would be outside
   }
   EXPECT_NEAR(box.pose().translation().x(), 9.0, 1e-9);
-  auto out = step(3, 0, 0);
+  auto out = frame_step(3, 0, 0);
   EXPECT_FALSE(box.admit(out));
   EXPECT_EQ(out.ddx_mm, 0.0f) << "translation zeroed before encoding";
-  auto back = step(-3, 0, 0);
+  auto back = frame_step(-3, 0, 0);
   EXPECT_TRUE(box.admit(back));
   EXPECT_NEAR(box.pose().translation().x(), 6.0, 1e-9);
 }
@@ -41,21 +41,21 @@ TEST(WorkspaceBox, HoldsTranslationAtTheBoxAndLetsTheOperatorBackIn) {
 TEST(WorkspaceBox, AccumulatesInTheRotatedToolFrame) {
   WorkspaceBox box(box_10mm());
   // Turn 90 deg about y: the tool's x axis now points along the start frame's -z.
-  auto turn = step(0, 0, 0, 0, 90);
+  auto turn = frame_step(0, 0, 0, 0, 90);
   ASSERT_TRUE(box.admit(turn));
-  auto f = step(4, 0, 0);
+  auto f = frame_step(4, 0, 0);
   EXPECT_TRUE(box.admit(f));
   EXPECT_NEAR(box.pose().translation().z(), -4.0, 1e-9);
-  auto g = step(4, 0, 0);  // z = -8 is outside the +-5 mm z range
+  auto g = frame_step(4, 0, 0);  // z = -8 is outside the +-5 mm z range
   EXPECT_FALSE(box.admit(g));
 }
 
 TEST(WorkspaceBox, ResetStartsFromTheNewPose) {
   WorkspaceBox box(box_10mm());
-  auto f = step(9, 0, 0);
+  auto f = frame_step(9, 0, 0);
   box.admit(f);
   box.reset();
-  auto g = step(9, 0, 0);
+  auto g = frame_step(9, 0, 0);
   EXPECT_TRUE(box.admit(g));
   EXPECT_DOUBLE_EQ(box.outside_by(Eigen::Vector3d(13, 0, 0)), 3.0);
 }

@@ -1,2 +1,2 @@
-contourd_test(latest_value_test latest_value_test.cpp LIBS contourd_util)
+contourd_test(latest_value_test latest_value_test.cpp LIBS contourd_util THREADED)
 contourd_test(result_test result_test.cpp LIBS contourd_util)

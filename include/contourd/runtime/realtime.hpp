@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contourd/config/config.hpp"
+#include "contourd/util/sanitizers.hpp"
 
 namespace contourd::runtime {
 
@@ -41,7 +42,7 @@ void release_realtime();
 /// Helper threads (joystick pump, telemetry writer, signals) need little stack; glibc's default
 /// is 8 MiB each, and mlockall makes all of it resident. ThreadSanitizer's instrumented frames
 /// and its runtime's own calls need several times more (at 256 KiB its daemon sent nothing).
-#if defined(__SANITIZE_THREAD__)
+#if defined(CONTOURD_TSAN)
 constexpr std::size_t helper_thread_stack_bytes = 2 * 1024 * 1024;
 #else
 constexpr std::size_t helper_thread_stack_bytes = 256 * 1024;

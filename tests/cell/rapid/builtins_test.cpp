@@ -12,17 +12,10 @@
 namespace contourd::cell::rapid {
 namespace {
 
+using testing::errnum;
 using testing::module;
 using testing::Program;
-
-float errnum(ErrorCode c) { return static_cast<float>(errnum_of(c)); }
-
-void run_to_end(Program& p, const std::string& src) {
-  ASSERT_TRUE(p.load(src));
-  p.run();
-  ASSERT_EQ(p.engine.stop_message(), "Program ended: PROC main returned")
-      << testing::join(p.host.lines);
-}
+using testing::run_to_end;
 
 /// The strings main assigns to s{1}, s{2}, ... from `exprs`.
 std::vector<std::string> strings(const std::string& decls, const std::vector<std::string>& exprs) {

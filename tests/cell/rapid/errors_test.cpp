@@ -11,18 +11,10 @@
 namespace contourd::cell::rapid {
 namespace {
 
+using testing::errnum;
 using testing::module;
 using testing::Program;
-
-float errnum(ErrorCode c) { return static_cast<float>(errnum_of(c)); }
-
-void run_to_end(Program& p, const std::string& src) {
-  ASSERT_TRUE(p.load(src));
-  p.run();
-  ASSERT_EQ(p.engine.phase(), Phase::stopped);
-  ASSERT_EQ(p.engine.stop_message(), "Program ended: PROC main returned")
-      << testing::join(p.host.lines);
-}
+using testing::run_to_end;
 
 TEST(RapidErrors, RetryReexecutesTheFailingInstruction) {
   Program p;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "contourd/cell/rapid/engine.hpp"
+#include "rapid/errors.hpp"
 
 namespace contourd::cell::rapid::testing {
 
@@ -75,6 +76,17 @@ struct Program {
 /// routines after main).
 inline std::string module(const std::string& decls, const std::string& main_body) {
   return "MODULE T\n" + decls + "\n  PROC main()\n" + main_body + "\n  ENDPROC\nENDMODULE\n";
+}
+
+/// The ERRNO value of an error code, as a RAPID num.
+inline float errnum(ErrorCode c) { return static_cast<float>(errnum_of(c)); }
+
+/// Loads `src` and runs it until `main` returns; the test fails (fatally) otherwise.
+inline void run_to_end(Program& p, const std::string& src) {
+  ASSERT_TRUE(p.load(src));
+  p.run();
+  ASSERT_EQ(p.engine.phase(), Phase::stopped);
+  ASSERT_EQ(p.engine.stop_message(), "Program ended: PROC main returned") << join(p.host.lines);
 }
 
 }  // namespace contourd::cell::rapid::testing

@@ -14,11 +14,11 @@
 namespace contourd::cell::rapid {
 namespace {
 
+using testing::errnum;
 using testing::module;
 using testing::Program;
+using testing::run_to_end;
 using Bytes = std::vector<std::uint8_t>;
-
-float errnum(ErrorCode c) { return static_cast<float>(errnum_of(c)); }
 
 Bytes bytes_of(const Value& raw) {
   const RawBytes& r = raw.as_rawbytes();

@@ -12,20 +12,12 @@
 namespace contourd::cell::rapid {
 namespace {
 
+using testing::errnum;
 using testing::module;
 using testing::Program;
+using testing::run_to_end;
 
 /// Runs `src` to its end; the program must end by returning from main.
-void run_to_end(Program& p, const std::string& src) {
-  ASSERT_TRUE(p.load(src));
-  p.run();
-  ASSERT_EQ(p.engine.phase(), Phase::stopped);
-  ASSERT_EQ(p.engine.stop_message(), "Program ended: PROC main returned")
-      << testing::join(p.host.lines);
-}
-
-float errnum(ErrorCode c) { return static_cast<float>(errnum_of(c)); }
-
 TEST(RapidNum, IsBinary32RoundedAtEveryOperation) {
   Program p;
   run_to_end(p, module(R"(

@@ -12,10 +12,10 @@
 namespace contourd::cell::rapid {
 namespace {
 
+using testing::errnum;
 using testing::module;
 using testing::Program;
-
-float errnum(ErrorCode c) { return static_cast<float>(errnum_of(c)); }
+using testing::run_to_end;
 
 TEST(RapidTime, WaitTimeHandsTheBatonBackUntilItsDeadline) {
   Program p;
