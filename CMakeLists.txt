@@ -1,9 +1,14 @@
 cmake_minimum_required(VERSION 3.25)
+project(contourd VERSION 0.1.0 LANGUAGES CXX)
+
 # RelWithDebInfo with line tables (-g1) rather than full debug information: backtraces,
 # sanitizer reports and profiles still name files and lines, and a build from scratch takes a
-# quarter less time. A Debug build has everything gdb shows.
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
-project(contourd VERSION 0.1.0 LANGUAGES CXX)
+# quarter less time. A Debug build has everything gdb shows. (Only CMake's own default is
+# replaced: flags given on the command line stay.)
+if(CMAKE_CXX_FLAGS_RELWITHDEBINFO STREQUAL "-O2 -g -DNDEBUG")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING
+      "Flags of the RelWithDebInfo build: line tables only" FORCE)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -75,6 +75,20 @@ bool ready_to_accept(const Cell& cell, const RobotServer& server) {
          !server.connected();
 }
 
+/// The end of one simulation step, whichever the clock: the PC gone silent on EGM, the cell's own
+/// end of the run, and what is due on the sockets sent. False when the run is over (`result`
+/// says why).
+bool finish_step(Cell& cell, RobotServer& server, EgmEndpoint* egm, double accept_timeout_s,
+                 ClockResult& result) {
+  if (egm != nullptr && cell.egm_pc_gone(accept_timeout_s)) {
+    result.reason = EndReason::client_closed;
+    return false;
+  }
+  result.reason = cell.end_step();
+  if (!send_due(cell, server, egm) && server.connected()) server.close_client();
+  return result.reason == EndReason::running;
+}
+
 }  // namespace
 
 ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_s,
@@ -130,14 +144,8 @@ ClockResult run_lockstep(Cell& cell, RobotServer& server, double accept_timeout_
         egm_silent = false;
         cell.run_program();
       }
-      if (cell.egm_pc_gone(accept_timeout_s)) {
-        result.reason = EndReason::client_closed;
-        return result;
-      }
     }
-    result.reason = cell.end_step();
-    if (!send_due(cell, server, egm) && server.connected()) server.close_client();
-    if (result.reason != EndReason::running) return result;
+    if (!finish_step(cell, server, egm, accept_timeout_s, result)) return result;
   }
 }
 
@@ -176,16 +184,8 @@ ClockResult run_realtime(Cell& cell, RobotServer& server, double accept_timeout_
       server.receive(0.0, cell.program_receive_bytes());
       cell.run_program();
     }
-    if (egm != nullptr) {
-      if (take_egm(cell, *egm)) cell.run_program();
-      if (cell.egm_pc_gone(accept_timeout_s)) {
-        result.reason = EndReason::client_closed;
-        return result;
-      }
-    }
-    result.reason = cell.end_step();
-    if (!send_due(cell, server, egm) && server.connected()) server.close_client();
-    if (result.reason != EndReason::running) return result;
+    if (egm != nullptr && take_egm(cell, *egm)) cell.run_program();
+    if (!finish_step(cell, server, egm, accept_timeout_s, result)) return result;
   }
 }
 

@@ -10,16 +10,10 @@
 #include <limits>
 #include <string>
 
-#include "rapid_world.hpp"
-#include "rapid_world_specs.hpp"
+#include "rapid_routines.hpp"
 
 namespace contourd::cell {
 namespace {
-
-using rapid::Arguments;
-using rapid::CallContext;
-using rapid::ErrorCode;
-using rapid::Value;
 
 // The predefined symbolic values (rapid/predefined.cpp numbers them from 1 in this order).
 constexpr double egm_frame_base = 1;
@@ -147,14 +141,11 @@ void add_egm_routines(rapid::Engine& engine, RapidWorld& w) {
   engine.add_function(world_spec("EGMGetState"), [&w](Arguments& a, CallContext&) {
     return Value("egmstate", static_cast<float>(static_cast<int>(w.egm.state(id_of(a)))));
   });
-  engine.add_instruction(world_spec("EGMSetupUC"),
-                         [&w](Arguments& a, CallContext& c) { egm_setup_uc(w, a, c); });
-  engine.add_instruction(world_spec("EGMActPose"),
-                         [&w](Arguments& a, CallContext& c) { egm_act_pose(w, a, c); });
-  engine.add_instruction(world_spec("EGMRunPose"),
-                         [&w](Arguments& a, CallContext& c) { egm_run_pose(w, a, c); });
-  engine.add_instruction(world_spec("EGMStop"),
-                         [&w](Arguments& a, CallContext& c) { egm_stop(w, a, c); });
+  add_world_instructions(engine, w,
+                         {{"EGMSetupUC", egm_setup_uc},
+                          {"EGMActPose", egm_act_pose},
+                          {"EGMRunPose", egm_run_pose},
+                          {"EGMStop", egm_stop}});
 }
 
 }  // namespace contourd::cell

@@ -5,16 +5,10 @@
 #include <algorithm>
 #include <string>
 
-#include "rapid_world.hpp"
-#include "rapid_world_specs.hpp"
+#include "rapid_routines.hpp"
 
 namespace contourd::cell {
 namespace {
-
-using rapid::Arguments;
-using rapid::CallContext;
-using rapid::ErrorCode;
-using rapid::Value;
 
 /// RAPID's default pulse length of PulseDO, s.
 constexpr double default_pulse_s = 0.2;
@@ -65,8 +59,7 @@ void RapidWorld::end_pulses(double t_s) {
 }
 
 void add_io_routines(rapid::Engine& engine, RapidWorld& w) {
-  engine.add_instruction(world_spec("AliasIO"),
-                         [&w](Arguments& a, CallContext& c) { alias_io(w, a, c); });
+  add_world_instructions(engine, w, {{"AliasIO", alias_io}});
   engine.add_instruction(world_spec("SetDO"), [&w](Arguments& a, CallContext& c) {
     if (a.present("SDelay")) c.raise(ErrorCode::ERR_ARGVALERR, "SetDO \\SDelay: not in the cell");
     const std::string& signal = signal_of(w, a.get("Signal"), c);

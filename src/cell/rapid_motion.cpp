@@ -7,15 +7,9 @@
 #include <limits>
 #include <string>
 
-#include "rapid_world.hpp"
-#include "rapid_world_specs.hpp"
+#include "rapid_routines.hpp"
 
 namespace contourd::cell {
-
-using rapid::Arguments;
-using rapid::CallContext;
-using rapid::ErrorCode;
-using rapid::Value;
 
 static double component(const Value& record, const char* name) {
   return number(*record.field(name));
@@ -123,8 +117,7 @@ Value c_rob_t(RapidWorld& w, Arguments& args, CallContext& ctx) {
 }  // namespace
 
 void add_motion_routines(rapid::Engine& engine, RapidWorld& w) {
-  engine.add_instruction(world_spec("MoveL"),
-                         [&w](Arguments& a, CallContext& c) { move_l(w, a, c); });
+  add_world_instructions(engine, w, {{"MoveL", move_l}});
   engine.add_instruction(world_spec("StopMove"),
                          [&w](Arguments&, CallContext&) { w.motion.stop(); });
   engine.add_instruction(world_spec("StartMove"),

@@ -9,16 +9,10 @@
 #include <limits>
 #include <string>
 
-#include "rapid_world.hpp"
-#include "rapid_world_specs.hpp"
+#include "rapid_routines.hpp"
 
 namespace contourd::cell {
 namespace {
-
-using rapid::Arguments;
-using rapid::CallContext;
-using rapid::ErrorCode;
-using rapid::Value;
 
 /// RAPID's default \Time of SocketAccept and SocketReceive, s.
 constexpr double default_socket_time_s = 60.0;
@@ -189,20 +183,14 @@ double number(const Value& v) {
 }
 
 void add_socket_routines(rapid::Engine& engine, RapidWorld& w) {
-  engine.add_instruction(world_spec("SocketCreate"),
-                         [&w](Arguments& a, CallContext& c) { socket_create(w, a, c); });
-  engine.add_instruction(world_spec("SocketBind"),
-                         [&w](Arguments& a, CallContext& c) { socket_bind(w, a, c); });
-  engine.add_instruction(world_spec("SocketListen"),
-                         [&w](Arguments& a, CallContext& c) { socket_listen(w, a, c); });
-  engine.add_instruction(world_spec("SocketAccept"),
-                         [&w](Arguments& a, CallContext& c) { socket_accept(w, a, c); });
-  engine.add_instruction(world_spec("SocketReceive"),
-                         [&w](Arguments& a, CallContext& c) { socket_receive(w, a, c); });
-  engine.add_instruction(world_spec("SocketSend"),
-                         [&w](Arguments& a, CallContext& c) { socket_send(w, a, c); });
-  engine.add_instruction(world_spec("SocketClose"),
-                         [&w](Arguments& a, CallContext& c) { socket_close(w, a, c); });
+  add_world_instructions(engine, w,
+                         {{"SocketCreate", socket_create},
+                          {"SocketBind", socket_bind},
+                          {"SocketListen", socket_listen},
+                          {"SocketAccept", socket_accept},
+                          {"SocketReceive", socket_receive},
+                          {"SocketSend", socket_send},
+                          {"SocketClose", socket_close}});
 }
 
 }  // namespace contourd::cell

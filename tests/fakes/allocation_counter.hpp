@@ -3,7 +3,8 @@
 // real-time code paths allocate nothing. Every way to the heap is seen, not only operator new:
 // malloc, calloc, realloc, posix_memalign, aligned_alloc, memalign and free are interposed (and
 // operator new, which calls malloc, with them). Under a sanitizer, which owns malloc, its
-// allocator hooks count instead (realloc then shows as an allocation and a free).
+// allocator hooks count instead (realloc then shows as an allocation and a free), helped under
+// ThreadSanitizer where its hooks do not reach.
 //
 // Include it in exactly ONE source file of a test binary (it defines malloc and friends), which
 // is why each allocation test is an executable of its own. Other threads (a fake's server thread,
@@ -52,6 +53,31 @@ inline void sanitizer_free_hook(const volatile void* p) {
 inline const int hooks_installed =
     __sanitizer_install_malloc_and_free_hooks(sanitizer_malloc_hook, sanitizer_free_hook);
 }  // namespace contourd::fakes::heap
+
+#if defined(CONTOURD_TSAN)
+// ThreadSanitizer up to LLVM 14 runs the hooks from malloc, calloc and realloc only, not from the
+// aligned allocations. Its interceptors are weak aliases of __interceptor_NAME, so these
+// definitions take their place, count, and go on to the sanitizer's allocator. (A runtime that
+// also hooks them counts such a call twice: a count is only ever compared against zero.)
+extern "C" {
+void* __interceptor_memalign(std::size_t alignment, std::size_t size);
+void* __interceptor_aligned_alloc(std::size_t alignment, std::size_t size);
+int __interceptor_posix_memalign(void** out, std::size_t alignment, std::size_t size);
+
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  contourd::fakes::heap::note_allocation(size);
+  return __interceptor_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  contourd::fakes::heap::note_allocation(size);
+  return __interceptor_aligned_alloc(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  contourd::fakes::heap::note_allocation(size);
+  return __interceptor_posix_memalign(out, alignment, size);
+}
+}
+#endif
 #else
 #include "glibc_heap.hpp"
 
