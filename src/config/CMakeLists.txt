@@ -1,4 +1,4 @@
 add_library(contourd_config STATIC loader.cpp sections.cpp)
 contourd_room_headers(contourd_config config)
 target_link_libraries(contourd_config
-  PUBLIC contourd_control contourd_io contourd_safety contourd_vocabulary contourd_yaml)
+  PUBLIC contourd_control contourd_io contourd_safety contourd_util contourd_vocabulary contourd_yaml)

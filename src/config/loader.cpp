@@ -1,5 +1,5 @@
 // Entry points of the configuration loader: reading the file, parsing YAML, and turning the
-// collected errors into a LoadResult. The key-by-key work is in sections.cpp.
+// collected errors into a failed LoadResult. The key-by-key work is in sections.cpp.
 #include "contourd/config/loader.hpp"
 
 #include <exception>
@@ -14,18 +14,19 @@ namespace {
 
 constexpr std::string_view contents = "sections (cycle, control, motion, ...)";
 
+util::Failure<ConfigErrors> failed(yaml::Diagnostics& diag) {
+  return util::fail(ConfigErrors{diag.take_sorted()});
+}
+
 LoadResult read(const std::optional<YAML::Node>& root, const std::string& name,
                 yaml::Diagnostics& diag) {
-  LoadResult result;
-  if (root) {
-    Config config;
-    config.source_path = name;
-    yaml::MapReader top = yaml::MapReader::root(*root, diag);
-    detail::read_config(top, config);
-    if (diag.empty()) result.config = std::move(config);
-  }
-  result.errors = diag.take_sorted();
-  return result;
+  if (!root) return failed(diag);
+  Config config;
+  config.source_path = name;
+  yaml::MapReader top = yaml::MapReader::root(*root, diag);
+  detail::read_config(top, config);
+  if (!diag.empty()) return failed(diag);
+  return config;
 }
 
 LoadResult parse_and_read(std::string_view text, const std::string& name) {
@@ -33,16 +34,14 @@ LoadResult parse_and_read(std::string_view text, const std::string& name) {
   return read(yaml::parse_map_document(std::string(text), diag, contents), name, diag);
 }
 
-LoadResult internal_failure(const std::string& name, const char* what) {
-  LoadResult result;
-  result.errors.push_back(
-      ConfigError{name, 0, 0, "", std::string("internal error while reading: ") + what});
-  return result;
+util::Failure<ConfigErrors> internal_failure(const std::string& name, const char* what) {
+  return util::fail(ConfigErrors{
+      {ConfigError{name, 0, 0, "", std::string("internal error while reading: ") + what}}});
 }
 
 }  // namespace
 
-std::string LoadResult::message() const { return yaml::format_errors(errors); }
+std::string ConfigErrors::str() const { return yaml::format_errors(all); }
 
 LoadResult load_string(std::string_view yaml, const std::string& name) {
   try {
@@ -58,9 +57,7 @@ LoadResult load_file(const std::string& path) {
   try {
     yaml::Diagnostics diag(path);
     if (const auto text = yaml::read_file(path, diag)) return load_string(*text, path);
-    LoadResult result;
-    result.errors = diag.take_sorted();
-    return result;
+    return failed(diag);
   } catch (const std::exception& e) {
     return internal_failure(path, e.what());
   } catch (...) {
@@ -81,17 +78,16 @@ LoadResult load(const yaml::Layers& layers) {
 }
 
 Listing list(const yaml::Layers& layers) {
-  Listing listing;
   try {
     yaml::Diagnostics diag(layers.base);
-    if (const auto root = yaml::load_layers(layers, diag, contents)) {
-      listing.text = yaml::listing_with_origins(*root, diag);
-    }
-    listing.errors = diag.take_sorted();
+    const auto root = yaml::load_layers(layers, diag, contents);
+    if (!root || !diag.empty()) return failed(diag);
+    return yaml::listing_with_origins(*root, diag);
   } catch (const std::exception& e) {
-    listing.errors = internal_failure(layers.describe(), e.what()).errors;
+    return internal_failure(layers.describe(), e.what());
+  } catch (...) {
+    return internal_failure(layers.describe(), "unknown exception");
   }
-  return listing;
 }
 
 }  // namespace contourd::config

@@ -40,10 +40,10 @@ int run(const daemon::Options& opt) {
   const std::vector<std::string> memory_warnings = runtime::prepare_process_memory();
   const config::LoadResult loaded = config::load(opt.config);
   if (!loaded.ok()) {
-    std::fprintf(stderr, "%s\n", loaded.message().c_str());
+    std::fprintf(stderr, "%s\n", loaded.error().str().c_str());
     return daemon::exit_invalid_config;
   }
-  const config::Config& cfg = *loaded.config;
+  const config::Config& cfg = loaded.value();
   spdlog::set_level(spdlog::level::from_str(cfg.telemetry.log_level));
   spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
   for (const std::string& w : memory_warnings) spdlog::warn("{}", w);
@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
     case daemon::Action::check_config: {
       const config::LoadResult r = config::load(opt.config);
       if (!r.ok()) {
-        std::fprintf(stderr, "%s\n", r.message().c_str());
+        std::fprintf(stderr, "%s\n", r.error().str().c_str());
         return daemon::exit_invalid_config;
       }
       std::printf("%s: valid\n", opt.config.describe().c_str());
@@ -210,11 +210,11 @@ int main(int argc, char** argv) {
     case daemon::Action::print_config: {
       // What the files say, merged; whether it is valid is --check-config's to say.
       const config::Listing l = config::list(opt.config);
-      if (!l.errors.empty()) {
-        std::fprintf(stderr, "%s\n", yaml::format_errors(l.errors).c_str());
+      if (!l.ok()) {
+        std::fprintf(stderr, "%s\n", l.error().str().c_str());
         return daemon::exit_invalid_config;
       }
-      std::printf("# %s\n%s", opt.config.describe().c_str(), l.text.c_str());
+      std::printf("# %s\n%s", opt.config.describe().c_str(), l.value().c_str());
       return daemon::exit_ok;
     }
     case daemon::Action::run:

@@ -99,12 +99,12 @@ void SignalThread::reload() {
   const config::LoadResult result = config::load(sources_);
   if (!result.ok()) {
     spdlog::error("SIGHUP: {} is invalid; keeping the running settings:\n{}", sources_.describe(),
-                  result.message());
+                  result.error().str());
     settings_.reload_refused(sources_.describe() + " is invalid; the running settings are kept:\n" +
-                             result.message());
+                             result.error().str());
     return;
   }
-  const config::Config& next = *result.config;
+  const config::Config& next = result.value();
   // control.* and motion.* change at run time (a new mode through `ready`, stick in neutral);
   // everything else needs a restart, and saying so beats silently ignoring an edit.
   const std::string restart = sections_needing_restart(running_, next);

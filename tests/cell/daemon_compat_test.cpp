@@ -42,8 +42,8 @@ config::Sources cell_sources(const std::string& preset, std::vector<config::Sour
 
 config::Config load_cell(const std::string& preset, std::vector<config::Source> above = {}) {
   const config::LoadResult r = config::load(cell_sources(preset, std::move(above)));
-  if (!r.ok()) ADD_FAILURE() << preset << ": " << r.message();
-  return r.ok() ? *r.config : config::Config{};
+  if (!r.ok()) ADD_FAILURE() << preset << ": " << r.error().str();
+  return r.ok() ? r.value() : config::Config{};
 }
 
 TEST(DaemonCompat, DaemonConfigForTheCellMatchesTheToolAndEachPresetsTiming) {
@@ -87,8 +87,8 @@ TEST(DaemonCompat, TheCellsOverlaysChangeNoKeyOfTheShippedFileTheyDoNotName) {
   // What the overlays do not name stays the shipped file's: the lag bound of the links, the
   // fault limits, the telemetry.
   const config::LoadResult shipped = config::load_file(test::source_path("config/contourd.yaml"));
-  ASSERT_TRUE(shipped.ok()) << shipped.message();
-  const config::Config& s = *shipped.config;
+  ASSERT_TRUE(shipped.ok()) << shipped.error().str();
+  const config::Config& s = shipped.value();
   for (const char* preset : presets) {
     SCOPED_TRACE(preset);
     const config::Config c = load_cell(preset);
@@ -193,8 +193,8 @@ TEST(DaemonCompat, AScenariosSettingTheDaemonRefusesNamesItsKey) {
   const config::LoadResult r =
       config::load(cell_sources("paper", {config::Source::setting("control.dz.P=-1")}));
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.message().find("--set control.dz.P=-1: control.dz.P: "), std::string::npos)
-      << r.message();
+  EXPECT_NE(r.error().str().find("--set control.dz.P=-1: control.dz.P: "), std::string::npos)
+      << r.error().str();
 }
 
 TEST(DaemonCompat, TheDaemonsIioReaderReadsTheCellsSensors) {

@@ -112,14 +112,14 @@ TEST(ConfigLoaderErrors, DeviceBoundsAreTheDriversOwn) {
                       "joystick:\n  axis_x: 255\n  axis_y: 254\n  enable_button: 255\n"
                       "  reset_button: 254\n",
                   "t.yaml");
-  ASSERT_TRUE(highest.ok()) << highest.message();
-  EXPECT_EQ(highest.config->joystick.axis_x, 255);
-  EXPECT_EQ(highest.config->joystick.enable_button, 255);
-  EXPECT_EQ(highest.config->sync.gpio.line, 65534u);
+  ASSERT_TRUE(highest.ok()) << highest.error().str();
+  EXPECT_EQ(highest.value().joystick.axis_x, 255);
+  EXPECT_EQ(highest.value().joystick.enable_button, 255);
+  EXPECT_EQ(highest.value().sync.gpio.line, 65534u);
   const LoadResult channel =
       load_string(minimal_with("dz: {index: 0,", "dz: {index: 2147483647,"), "t.yaml");
-  ASSERT_TRUE(channel.ok()) << channel.message();
-  EXPECT_EQ(channel.config->sensors.dz.index, 2147483647u);
+  ASSERT_TRUE(channel.ok()) << channel.error().str();
+  EXPECT_EQ(channel.value().sensors.dz.index, 2147483647u);
 }
 
 TEST(ConfigLoaderErrors, NonFiniteNumber) {
@@ -161,9 +161,9 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
       text += std::string(indent + 2, ' ') + "zz: 1\n";
   }
   const LoadResult bad = load_string(text, "t.yaml");
-  EXPECT_FALSE(bad.config.has_value());
+  EXPECT_FALSE(bad.ok());
   std::vector<std::string> paths;
-  for (const ConfigError& e : bad.errors) {
+  for (const ConfigError& e : bad.error().all) {
     EXPECT_EQ(e.message.rfind("unknown key; allowed keys: ", 0), 0u) << e.str();
     paths.push_back(e.key_path);
   }
@@ -196,7 +196,7 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
       "test_signal.zz",
   };
   EXPECT_EQ(paths, expected);
-  EXPECT_EQ(bad.errors[8].str(),
+  EXPECT_EQ(bad.error().all[8].str(),
             "t.yaml:71:5: motion.traded.zz: unknown key; allowed keys: take_over_below, "
             "hand_back_above");
 }
@@ -232,8 +232,9 @@ TEST(ConfigLoaderErrors, NotYaml) {
   // yaml-cpp's own message and position: the tab that starts line 3.
   const std::string path = data_dir + "/not_yaml.yaml";
   const LoadResult r = load_file(path);
-  EXPECT_FALSE(r.config.has_value());
-  EXPECT_EQ(r.message(), path + ":3:1: not valid YAML: illegal tab when looking for indentation");
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.error().str(),
+            path + ":3:1: not valid YAML: illegal tab when looking for indentation");
 
   EXPECT_EQ(errors_of("cycle:\n  period_s: [0.15\nrobot:\n  host: x\n"),
             "t.yaml:3:6: not valid YAML: end of sequence flow not found");
@@ -245,13 +246,13 @@ TEST(ConfigLoaderErrors, NotYaml) {
 
 TEST(ConfigLoaderErrors, UnreadablePath) {
   const LoadResult missing = load_file("/nonexistent/contourd.yaml");
-  EXPECT_FALSE(missing.config.has_value());
-  EXPECT_EQ(missing.message(),
+  EXPECT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().str(),
             "/nonexistent/contourd.yaml: cannot read: No such file or directory");
 
   const LoadResult directory = load_file(data_dir);
-  EXPECT_FALSE(directory.config.has_value());
-  EXPECT_EQ(directory.message(), data_dir + ": cannot read: Is a directory");
+  EXPECT_FALSE(directory.ok());
+  EXPECT_EQ(directory.error().str(), data_dir + ": cannot read: Is a directory");
 }
 
 TEST(ConfigLoaderErrors, TopLevelIsNotAMapOfSections) {
@@ -277,10 +278,10 @@ TEST(ConfigLoaderErrors, DuplicateKey) {
 TEST(ConfigLoaderErrors, SeveralErrorsAreReportedTogetherInFileOrder) {
   const std::string path = data_dir + "/several_errors.yaml";
   const LoadResult r = load_file(path);
-  EXPECT_FALSE(r.config.has_value());
-  ASSERT_EQ(r.errors.size(), 9u) << r.message();
+  EXPECT_FALSE(r.ok());
+  ASSERT_EQ(r.error().all.size(), 9u) << r.error().str();
   const std::string p = path + ":";
-  EXPECT_EQ(r.message(),
+  EXPECT_EQ(r.error().str(),
             p + "4:17: cycle.sync_delay_s: expected a number, got 'abc'\n" + p +
                 "7:12: control.theta_x.P: required key is missing\n" + p +
                 "7:13: control.theta_x.Kp: unknown key; allowed keys: P, I, D, setpoint_deg, "
@@ -295,11 +296,11 @@ TEST(ConfigLoaderErrors, SeveralErrorsAreReportedTogetherInFileOrder) {
                 p + "19:9: robot.port: 0 is out of range; allowed 1 to 65535\n" + p +
                 "21:3: sync.source: required key is missing\n" + p +
                 "21:14: sync.timeout_s: 0.1 must be greater than cycle.period_s (0.15)");
-  EXPECT_EQ(r.errors[1].file, path);
-  EXPECT_EQ(r.errors[1].line, 7);
-  EXPECT_EQ(r.errors[1].column, 12);
-  EXPECT_EQ(r.errors[1].key_path, "control.theta_x.P");
-  EXPECT_EQ(r.errors[1].message, "required key is missing");
+  EXPECT_EQ(r.error().all[1].file, path);
+  EXPECT_EQ(r.error().all[1].line, 7);
+  EXPECT_EQ(r.error().all[1].column, 12);
+  EXPECT_EQ(r.error().all[1].key_path, "control.theta_x.P");
+  EXPECT_EQ(r.error().all[1].message, "required key is missing");
 }
 
 TEST(ConfigLoaderErrors, CrossFieldTiming) {
@@ -496,9 +497,9 @@ TEST(ConfigLoaderErrors, NeverAPartialConfig) {
         minimal_with("period_s: 0.15", "period_s: 0.004"), minimal_plus("zz: 1\n"),
         std::string("cycle: [")}) {
     const LoadResult r = load_string(yaml, "t.yaml");
-    EXPECT_FALSE(r.config.has_value()) << yaml;
+    EXPECT_FALSE(r.ok()) << yaml;
     EXPECT_FALSE(r.ok());
-    EXPECT_EQ(r.errors.size(), 1u) << r.message();
+    EXPECT_EQ(r.error().all.size(), 1u) << r.error().str();
   }
   // And the same file without the error does give one.
   EXPECT_TRUE(load_string(minimal_plus("realtime: {cpu: 0}\n"), "t.yaml").ok());

@@ -41,7 +41,7 @@ class Layers : public ::testing::Test {
   std::string errors_of(std::vector<Source> above) const {
     const LoadResult r = load(sources(std::move(above)));
     EXPECT_FALSE(r.ok());
-    std::string e = r.message();
+    std::string e = r.error().str();
     const std::string d = dir_.string();
     for (std::size_t at; (at = e.find(d)) != std::string::npos;) e.replace(at, d.size(), "D");
     return e;
@@ -54,9 +54,9 @@ class Layers : public ::testing::Test {
 TEST_F(Layers, WithoutLayersTheBaseFileLoadsAsAlone) {
   const LoadResult layered = load(sources({}));
   const LoadResult alone = load_file(base_);
-  ASSERT_TRUE(layered.ok()) << layered.message();
-  EXPECT_EQ(layered.config->source_path, base_);
-  EXPECT_EQ(layered.config->control.dz.P, alone.config->control.dz.P);
+  ASSERT_TRUE(layered.ok()) << layered.error().str();
+  EXPECT_EQ(layered.value().source_path, base_);
+  EXPECT_EQ(layered.value().control.dz.P, alone.value().control.dz.P);
 }
 
 TEST_F(Layers, MapsMergeKeyByKeyAndTheLastLayerWins) {
@@ -65,8 +65,8 @@ TEST_F(Layers, MapsMergeKeyByKeyAndTheLastLayerWins) {
   const std::string more = write("more.yaml", "control:\n  dz:\n    P: 0.12\n");
   const LoadResult r = load(
       sources({Source::file(gains), Source::file(more), Source::setting("control.theta_x.P=0.2")}));
-  ASSERT_TRUE(r.ok()) << r.message();
-  const Config& c = *r.config;
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  const Config& c = r.value();
   EXPECT_EQ(c.control.dz.P, 0.12);          // more.yaml over gains.yaml
   EXPECT_EQ(c.control.dz.I, 0.01);          // gains.yaml, not replaced above it
   EXPECT_EQ(c.control.dz.output_limit, 3);  // the base's, beside the keys the layers set
@@ -82,16 +82,16 @@ TEST_F(Layers, ALaterSettingWinsOverAnEarlierOverlayAndTheOrderIsKept) {
   const LoadResult file_last =
       load(sources({Source::setting("control.dz.P=0.3"), Source::file(gains)}));
   ASSERT_TRUE(set_last.ok() && file_last.ok());
-  EXPECT_EQ(set_last.config->control.dz.P, 0.3);
-  EXPECT_EQ(file_last.config->control.dz.P, 0.1);
+  EXPECT_EQ(set_last.value().control.dz.P, 0.3);
+  EXPECT_EQ(file_last.value().control.dz.P, 0.1);
 }
 
 TEST_F(Layers, AListIsReplacedWholeNotMerged) {
   const LoadResult r =
       load(sources({Source::setting("sensors.channels.dz.calibration=[[450, -8], [2850, 8]]")}));
-  ASSERT_TRUE(r.ok()) << r.message();
-  EXPECT_EQ(r.config->sensors.dz.calibration[0].mV, 450);
-  EXPECT_EQ(r.config->sensors.dz.calibration[1].value, 8);
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  EXPECT_EQ(r.value().sensors.dz.calibration[0].mV, 450);
+  EXPECT_EQ(r.value().sensors.dz.calibration[1].value, 8);
 }
 
 TEST_F(Layers, AnOverlaysMistakeIsReportedInTheOverlayWithItsLineAndColumn) {
@@ -157,14 +157,15 @@ TEST_F(Layers, ErrorsComeInLayerOrderThenLineOrder) {
 TEST_F(Layers, TheListingNamesWhereEachValueCameFrom) {
   const std::string gains = write("gains.yaml", "control:\n  dz:\n    P: 0.1\n");
   const Listing l = list(sources({Source::file(gains), Source::setting("robot.port=11020")}));
-  ASSERT_TRUE(l.errors.empty()) << yaml::format_errors(l.errors);
+  ASSERT_TRUE(l.ok()) << l.error().str();
+  const std::string& text = l.value();
   auto line_of = [&](const std::string& start) {
-    const std::size_t at = l.text.find(start);
-    return at == std::string::npos ? std::string() : l.text.substr(at, l.text.find('\n', at) - at);
+    const std::size_t at = text.find(start);
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
   };
-  EXPECT_NE(line_of("    P: 0.1 ").find("# " + gains + ":3"), std::string::npos) << l.text;
-  EXPECT_NE(line_of("  port: 11020").find("# --set robot.port=11020"), std::string::npos) << l.text;
-  EXPECT_NE(line_of("  period_s: 0.15").find("# " + base_ + ":2"), std::string::npos) << l.text;
+  EXPECT_NE(line_of("    P: 0.1 ").find("# " + gains + ":3"), std::string::npos) << text;
+  EXPECT_NE(line_of("  port: 11020").find("# --set robot.port=11020"), std::string::npos) << text;
+  EXPECT_NE(line_of("  period_s: 0.15").find("# " + base_ + ":2"), std::string::npos) << text;
 }
 
 }  // namespace

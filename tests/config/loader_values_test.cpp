@@ -19,15 +19,14 @@ const std::string all_keys_path = CONTOURD_SOURCE_DIR "/tests/config/data/all_ke
 
 Config load_ok(const std::string& path) {
   const LoadResult r = load_file(path);
-  EXPECT_TRUE(r.errors.empty()) << r.message();
-  EXPECT_TRUE(r.ok());
-  return r.config.value_or(Config{});
+  EXPECT_TRUE(r.ok()) << r.error().str();
+  return r.ok() ? r.value() : Config{};
 }
 
 Config load_ok_text(const std::string& text) {
   const LoadResult r = load_string(text, "t.yaml");
-  EXPECT_TRUE(r.errors.empty()) << r.message();
-  return r.config.value_or(Config{});
+  EXPECT_TRUE(r.ok()) << r.error().str();
+  return r.ok() ? r.value() : Config{};
 }
 
 void expect_point(const io::IioCalibrationPoint& p, double mV, double value) {
@@ -291,9 +290,8 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
 
 TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   const LoadResult r = load_string(test::minimal_yaml, "min.yaml");
-  ASSERT_TRUE(r.ok()) << r.message();
-  EXPECT_TRUE(r.errors.empty());
-  const Config& c = *r.config;
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  const Config& c = r.value();
   EXPECT_EQ(c.source_path, "min.yaml");
 
   // The required keys as written.
@@ -384,12 +382,12 @@ TEST(ConfigLoaderValues, ValueSpellings) {
                                      "telemetry: {csv_path: \"\"}\n"
                                      "joystick: {device: \"Extreme 3D\", script: []}\n"),
                   "t.yaml");
-  ASSERT_TRUE(r.ok()) << r.message();
-  EXPECT_FALSE(r.config->realtime.sched_fifo);
-  EXPECT_EQ(r.config->realtime.cpu, 1);
-  EXPECT_DOUBLE_EQ(r.config->safety.max_step_mm, 15.0);
-  EXPECT_EQ(r.config->telemetry.csv_path, "");
-  EXPECT_EQ(r.config->joystick.device, "Extreme 3D");
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  EXPECT_FALSE(r.value().realtime.sched_fifo);
+  EXPECT_EQ(r.value().realtime.cpu, 1);
+  EXPECT_DOUBLE_EQ(r.value().safety.max_step_mm, 15.0);
+  EXPECT_EQ(r.value().telemetry.csv_path, "");
+  EXPECT_EQ(r.value().joystick.device, "Extreme 3D");
 }
 
 TEST(ConfigLoaderValues, TelemetryRotationAndLockFile) {

@@ -48,10 +48,10 @@ inline std::string minimal_plus(std::string_view tail) {
 /// Loads `yaml` as "t.yaml"; checks that no Config came back and returns all messages.
 inline std::string errors_of(std::string_view yaml) {
   const LoadResult r = load_string(yaml, "t.yaml");
-  EXPECT_FALSE(r.config.has_value());
   EXPECT_FALSE(r.ok());
-  EXPECT_FALSE(r.errors.empty());
-  return r.message();
+  EXPECT_FALSE(r.ok());
+  EXPECT_FALSE(r.error().all.empty());
+  return r.error().str();
 }
 
 }  // namespace contourd::config::test

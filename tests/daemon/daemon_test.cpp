@@ -82,8 +82,8 @@ class DaemonTest : public ::testing::Test {
 
   config::Config loaded_config() {
     auto r = config::load_file(config_path_);
-    EXPECT_TRUE(r.ok()) << r.message();
-    return *r.config;
+    EXPECT_TRUE(r.ok()) << r.error().str();
+    return r.value();
   }
 
   fakes::FakeRobotServer robot_;

@@ -1,9 +1,10 @@
-// Fuzz target for config::load_string. Whatever the text, the result is either a Config and no
-// errors, or no Config and at least one error. Every error says something, points inside the
-// text, and is one printable line: no control characters (a quoted value must not carry an ANSI
-// escape or a newline into the log), and valid UTF-8 whenever the text was. load_string must not
-// throw, and must not fall back on its "internal error" net (that means some check let an
-// exception escape from yaml-cpp or the key readers). A violation traps.
+// Fuzz target for config::load_string. Whatever the text, the result is a Config naming the file
+// it was read as, or at least one error (never both: the result type holds one or the other). Every
+// error says something, points inside the text, and is one printable line: no control characters (a
+// quoted value must not carry an ANSI escape or a newline into the log), and valid UTF-8 whenever
+// the text was. load_string must not throw, and must not fall back on its "internal error" net
+// (that means some check let an exception escape from yaml-cpp or the key readers). A violation
+// traps.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -118,14 +119,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const contourd::config::LoadResult result = contourd::config::load_string(text, name);
 
   if (result.ok()) {
-    if (!result.errors.empty()) property_violated("a Config and errors at once", result.message());
-    if (result.config->source_path != name) property_violated("Config names another file");
+    if (result.value().source_path != name) property_violated("Config names another file");
     return 0;
   }
-  if (result.errors.empty()) property_violated("rejected without an error");
+  if (result.error().all.empty()) property_violated("rejected without an error");
   const std::vector<std::size_t> lines = line_lengths(text);
   const bool text_is_utf8 = valid_utf8(text);
-  for (const contourd::config::ConfigError& e : result.errors) {
+  for (const contourd::config::ConfigError& e : result.error().all) {
     check_error(e, text, lines, text_is_utf8, name);
   }
   return 0;
