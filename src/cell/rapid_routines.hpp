@@ -24,8 +24,10 @@ using WorldInstruction = void (*)(RapidWorld&, Arguments&, CallContext&);
 inline void add_world_instructions(
     rapid::Engine& engine, RapidWorld& w,
     std::initializer_list<std::pair<std::string_view, WorldInstruction>> instructions) {
-  for (const auto& [name, run] : instructions) {
-    engine.add_instruction(world_spec(name),
+  for (const auto& instruction : instructions) {
+    // (Not a structured binding: clang 14 cannot capture one.)
+    const WorldInstruction run = instruction.second;
+    engine.add_instruction(world_spec(instruction.first),
                            [&w, run](Arguments& a, CallContext& c) { run(w, a, c); });
   }
 }
