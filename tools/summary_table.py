@@ -25,6 +25,8 @@ COLUMNS = [
     ("flat", "flat_fraction", "{:.3f}", True),
     ("rms plate °", "rms_plate_angle_deg", "{:.2f}", True),
     ("max plate °", "max_plate_angle_deg", "{:.2f}", True),
+    ("rms tool °", "rms_tool_angle_deg", "{:.2f}", True),
+    ("max tool °", "max_tool_angle_deg", "{:.2f}", True),
     ("rms dz mm", "rms_dz_mm", "{:.2f}", False),
     ("max dz mm", "max_abs_dz_mm", "{:.2f}", True),
     ("max θx °", "max_abs_theta_x_deg", "{:.2f}", False),

@@ -212,12 +212,9 @@ void Cell::sample(const protocol::StatusFrame& status) {
     std::fprintf(setup_.log, "contour-cell: sensor files: %s\n", sysfs_->last_error().c_str());
   }
 
-  const ToolParams& tool = setup_.tool.tool;
   const PlateContact& contact = contact_;
   const Pose plate = physics_->plate_pose();
   const Pose flange = physics_->flange_pose();
-  const Vec3 face = pose_vect(plate, Vec3(0.0, 0.0, tool.plate_thickness_mm));
-  const Vec3 normal = surface_.normal(face.x(), face.y());
 
   TruthRow r;
   r.t_s = t_s();
@@ -229,7 +226,7 @@ void Cell::sample(const protocol::StatusFrame& status) {
   r.theta_x_deg = j.theta_x_deg;
   r.theta_y_deg = j.theta_y_deg;
   r.in_range = in_range(j);
-  r.tool_normal_angle_deg = angle_deg(rotate(flange.rot, Vec3::UnitZ()), -normal);
+  r.tool_normal_angle_deg = tool_angle_deg(flange, plate);
   r.plate_normal_angle_deg = plate_angle_deg(plate);
   r.tcp_mm = plate.trans;
   r.surface_z_mm = surface_.height_mm(plate.trans.x(), plate.trans.y());
@@ -320,10 +317,25 @@ double Cell::plate_angle_deg(const Pose& plate) const {
   return angle_deg(rotate(plate.rot, Vec3::UnitZ()), -surface_.normal(face.x(), face.y()));
 }
 
+double Cell::tool_angle_deg(const Pose& flange, const Pose& plate) const {
+  // Where the plate touches, the force-weighted centre of its contacts; in the air, under the
+  // face centre.
+  const Vec3 at = contact_.touching
+                      ? contact_.centre_of_pressure_mm
+                      : pose_vect(plate, Vec3(0.0, 0.0, setup_.tool.tool.plate_thickness_mm));
+  return angle_deg(rotate(flange.rot, Vec3::UnitZ()), -surface_.normal(at.x(), at.y()));
+}
+
 void Cell::observe_step() {
   const JointPositions j = physics_->joints();
-  const StepTruth s{in_contact(),  in_range(j),   j.dz_mm,
-                    j.theta_x_deg, j.theta_y_deg, plate_angle_deg(physics_->plate_pose())};
+  const Pose plate = physics_->plate_pose();
+  const StepTruth s{in_contact(),
+                    in_range(j),
+                    j.dz_mm,
+                    j.theta_x_deg,
+                    j.theta_y_deg,
+                    plate_angle_deg(plate),
+                    tool_angle_deg(physics_->flange_pose(), plate)};
   since_row_.add(s);
   run_truth_.add(s);
 }

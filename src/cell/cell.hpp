@@ -175,6 +175,8 @@ class Cell final : private ProgramOutput {
   /// Judges the physics step just taken (step_truth.hpp).
   void observe_step();
   double plate_angle_deg(const Pose& plate) const;
+  /// The tool axis to the surface normal where the plate touches (StepTruth::tool_angle_deg).
+  double tool_angle_deg(const Pose& flange, const Pose& plate) const;
   bool in_range(const JointPositions& j) const;
   bool in_contact() const;
   /// The robot's motion supervision, one step: true when it trips.

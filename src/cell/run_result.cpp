@@ -45,7 +45,9 @@ std::string to_json(const RunResult& r) {
          ",\n  \"rms_theta_y_deg\": " + number(rms(t.sum_sq_theta_y, t.steps)) +
          ",\n  \"max_abs_theta_y_deg\": " + number(max_abs(t.theta_y_min_deg, t.theta_y_max_deg)) +
          ",\n  \"rms_plate_angle_deg\": " + number(rms(t.sum_sq_plate_angle, t.steps)) +
-         ",\n  \"max_plate_angle_deg\": " + number(t.plate_angle_max_deg) + "\n}\n";
+         ",\n  \"max_plate_angle_deg\": " + number(t.plate_angle_max_deg) +
+         ",\n  \"rms_tool_angle_deg\": " + number(rms(t.sum_sq_tool_angle, t.steps)) +
+         ",\n  \"max_tool_angle_deg\": " + number(t.tool_angle_max_deg) + "\n}\n";
 }
 
 util::Status write_run_result(const std::string& path, const RunResult& r) {

@@ -9,6 +9,7 @@ contourd_test(cell_tests
   cell_params_test.cpp
   cli_test.cpp
   closed_loop_test.cpp
+  contact_statics_test.cpp
   geometry_test.cpp
   physics_test.cpp
   motion_model_test.cpp

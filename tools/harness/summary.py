@@ -170,6 +170,8 @@ def summarize(scenario, run, truth, verdict, test_axis, test_frequency_hz, clock
         "flat_fraction": fraction(verdict["flat_steps"], steps),
         "rms_plate_angle_deg": round(verdict["rms_plate_angle_deg"], 3),
         "max_plate_angle_deg": round(verdict["max_plate_angle_deg"], 3),
+        "rms_tool_angle_deg": round(verdict["rms_tool_angle_deg"], 3),
+        "max_tool_angle_deg": round(verdict["max_tool_angle_deg"], 3),
         "rms_dz_mm": round(verdict["rms_dz_mm"], 3),
         "max_abs_dz_mm": round(verdict["max_abs_dz_mm"], 3),
         "rms_theta_x_deg": round(verdict["rms_theta_x_deg"], 3),

@@ -7,6 +7,8 @@ add_library(contourd_cell_sim STATIC
   egm_controller.cpp
   mjcf.cpp
   motion_model.cpp
+  plate_collision.cpp
+  plate_contact.cpp
   run_end.cpp
   step_truth.cpp
   surface.cpp

@@ -32,7 +32,6 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
   const double half_l = 0.5 * tool.plate_length_mm * mm;
   const double half_w = 0.5 * tool.plate_width_mm * mm;
   const double thick = tool.plate_thickness_mm * mm;
-  const double r = std::min(2.5 * mm, 0.5 * thick);
   const double range = tool.angle_range_deg * deg;
   const double tc = physics.contact_time_constant_s;
   std::ostringstream x;
@@ -70,15 +69,7 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
     << tool.hinge_damping_Nm_s_per_rad << "\" armature=\"1e-5\"/>\n"
     << "            <geom name=\"plate\" type=\"box\" size=\"" << half_l << ' ' << half_w << ' '
     << 0.5 * thick << "\" pos=\"0 0 " << 0.5 * thick << "\" mass=\"" << tool.plate_mass_kg
-    << "\" contype=\"0\" conaffinity=\"0\"/>\n";
-  int k = 0;
-  for (const double sx : {-1.0, 0.0, 1.0}) {
-    for (const double sy : {-1.0, 0.0, 1.0}) {
-      x << "            <geom name=\"contact_" << k++ << "\" type=\"sphere\" size=\"" << r
-        << "\" pos=\"" << sx * (half_l - r) << ' ' << sy * (half_w - r) << ' ' << thick - r
-        << "\" mass=\"0\"/>\n";
-    }
-  }
+    << "\"/>\n";
   x << "          </body>\n"
     << "        </body>\n"
     << "      </body>\n"

@@ -16,10 +16,12 @@ void TruthSpan::add(const StepTruth& s) {
   theta_y_min_deg = std::min(theta_y_min_deg, s.theta_y_deg);
   theta_y_max_deg = std::max(theta_y_max_deg, s.theta_y_deg);
   plate_angle_max_deg = std::max(plate_angle_max_deg, s.plate_angle_deg);
+  tool_angle_max_deg = std::max(tool_angle_max_deg, s.tool_angle_deg);
   sum_sq_extension += s.extension_mm * s.extension_mm;
   sum_sq_theta_x += s.theta_x_deg * s.theta_x_deg;
   sum_sq_theta_y += s.theta_y_deg * s.theta_y_deg;
   sum_sq_plate_angle += s.plate_angle_deg * s.plate_angle_deg;
+  sum_sq_tool_angle += s.tool_angle_deg * s.tool_angle_deg;
 }
 
 }  // namespace contourd::cell

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "mjcf.hpp"
+#include "plate_collision.hpp"
 
 namespace contourd::cell {
 namespace {
@@ -22,7 +23,7 @@ constexpr const char* model_name = "contour-cell.xml";
 util::Result<std::unique_ptr<ToolPhysics>> ToolPhysics::create(const Surface& surface,
                                                                const ToolModel& model,
                                                                const Pose& flange) {
-  std::unique_ptr<ToolPhysics> p(new ToolPhysics());
+  std::unique_ptr<ToolPhysics> p(new ToolPhysics(surface));
   const HeightGrid grid = surface.height_grid(model.physics.hfield_spacing_mm);
   const HfieldPlacement placement = place_hfield(grid);
   p->mjcf_ = build_mjcf(model.tool, model.physics, grid, placement);
@@ -48,6 +49,13 @@ util::Result<std::unique_ptr<ToolPhysics>> ToolPhysics::create(const Surface& su
     p->m_->hfield_data[i] = static_cast<float>((grid.z_mm[i] - z_min_mm) / range_mm);
   }
 
+  // The plate's face collides with the exact surface (plate_contact.hpp), the height field
+  // only bounds where the surface is.
+  if (!register_plate_surface(p->m_, &p->surface_)) {
+    return util::fail("MuJoCo: more tool models at once than the plate's collision registry holds");
+  }
+  p->registered_ = true;
+
   p->d_ = mj_makeData(p->m_);
   if (p->d_ == nullptr) return util::fail("MuJoCo: cannot allocate the simulation data");
   p->surface_geom_ = mj_name2id(p->m_, mjOBJ_GEOM, "surface");
@@ -68,6 +76,7 @@ util::Result<std::unique_ptr<ToolPhysics>> ToolPhysics::create(const Surface& su
 }
 
 ToolPhysics::~ToolPhysics() {
+  if (registered_) unregister_plate_surface(m_);
   if (d_ != nullptr) mj_deleteData(d_);
   if (m_ != nullptr) mj_deleteModel(m_);
 }
@@ -111,9 +120,11 @@ PlateContact ToolPhysics::contact() const {
     mjtNum force[6];
     mj_contactForce(m_, d_, i, force);
     c.normal_force_N += force[0];
+    for (int k = 0; k < 3; ++k) c.centre_of_pressure_mm[k] += force[0] * con.pos[k] * mm_per_m;
     ++c.points;
   }
   c.touching = c.normal_force_N > min_contact_force_N;
+  if (c.normal_force_N > 0.0) c.centre_of_pressure_mm /= c.normal_force_N;
   return c;
 }
 

@@ -12,7 +12,7 @@ const char* TruthLog::header() {
          "cmd_ez_deg,cmd_ey_deg,cmd_ex_deg,exec_x_mm,exec_y_mm,exec_z_mm,exec_ez_deg,exec_ey_deg,"
          "exec_ex_deg,adc_dz,adc_theta_x,adc_theta_y,steps,contact_steps,in_range_steps,flat_steps,"
          "extension_min_mm,extension_max_mm,theta_x_min_deg,theta_x_max_deg,theta_y_min_deg,"
-         "theta_y_max_deg,plate_angle_max_deg\n";
+         "theta_y_max_deg,plate_angle_max_deg,tool_angle_max_deg\n";
 }
 
 util::Result<std::unique_ptr<TruthLog>> TruthLog::create(const std::string& path) {
@@ -35,14 +35,14 @@ void TruthLog::write(const TruthRow& r) {
   TruthSpan span = r.span;
   if (span.steps == 0) {
     span.add(StepTruth{r.contact, r.in_range, r.extension_mm, r.theta_x_deg, r.theta_y_deg,
-                       r.plate_normal_angle_deg});
+                       r.plate_normal_angle_deg, r.tool_normal_angle_deg});
     span.steps = span.contact_steps = span.in_range_steps = span.flat_steps = 0;
   }
   const int n = std::fprintf(
       file_,
       "%.3f,%u,%u,%d,%.3f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
       "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%llu,%llu,%llu,%llu,%.4f,%.4f,"
-      "%.4f,%.4f,%.4f,%.4f,%.4f\n",
+      "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
       r.t_s, r.seq, r.status_flags, r.contact ? 1 : 0, r.contact_force_N, r.in_range ? 1 : 0,
       r.extension_mm, r.theta_x_deg, r.theta_y_deg, r.tool_normal_angle_deg,
       r.plate_normal_angle_deg, r.tcp_speed_mm_s, r.flange_speed_mm_s, r.tcp_mm.x(), r.tcp_mm.y(),
@@ -54,7 +54,7 @@ void TruthLog::write(const TruthRow& r) {
       static_cast<unsigned long long>(span.in_range_steps),
       static_cast<unsigned long long>(span.flat_steps), span.extension_min_mm,
       span.extension_max_mm, span.theta_x_min_deg, span.theta_x_max_deg, span.theta_y_min_deg,
-      span.theta_y_max_deg, span.plate_angle_max_deg);
+      span.theta_y_max_deg, span.plate_angle_max_deg, span.tool_angle_max_deg);
   failed_ = failed_ || n < 0;
   ++rows_;
 }

@@ -19,6 +19,9 @@ struct StepTruth {
   double theta_x_deg = 0.0;
   double theta_y_deg = 0.0;
   double plate_angle_deg = 0.0;  ///< plate normal to the surface normal under the plate face
+  /// The tool axis (flange z) to the surface normal where the plate touches (its centre of
+  /// pressure; under the face centre when it does not touch): what the controller aligns.
+  double tool_angle_deg = 0.0;
 };
 
 /// Counts, extremes and sums of squares over a span of physics steps.
@@ -32,8 +35,9 @@ struct TruthSpan {
   double theta_x_min_deg = inf, theta_x_max_deg = -inf;
   double theta_y_min_deg = inf, theta_y_max_deg = -inf;
   double plate_angle_max_deg = 0.0;
+  double tool_angle_max_deg = 0.0;
   double sum_sq_extension = 0.0, sum_sq_theta_x = 0.0, sum_sq_theta_y = 0.0;
-  double sum_sq_plate_angle = 0.0;
+  double sum_sq_plate_angle = 0.0, sum_sq_tool_angle = 0.0;
 
   void add(const StepTruth& s);
 };

@@ -26,6 +26,9 @@ struct PlateContact {
   bool touching = false;  ///< total normal force above 0.1 N
   double normal_force_N = 0.0;
   int points = 0;
+  /// Where the contact force acts: the contacts' positions weighted by their normal forces,
+  /// base frame, mm (zero without force).
+  Vec3 centre_of_pressure_mm = Vec3::Zero();
 };
 
 class ToolPhysics {
@@ -62,12 +65,14 @@ class ToolPhysics {
   const std::string& mjcf() const { return mjcf_; }
 
  private:
-  ToolPhysics() = default;
+  explicit ToolPhysics(const Surface& surface) : surface_(surface) {}
   double step_wall_s_ = 0.0;
   unsigned long long steps_taken_ = 0;
   Pose body_pose(int body) const;
   void set_flange(const Pose& flange);
 
+  Surface surface_;  ///< what the plate's face collides with (plate_collision.hpp)
+  bool registered_ = false;
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
   std::string mjcf_;

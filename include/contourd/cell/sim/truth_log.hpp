@@ -26,7 +26,7 @@ struct TruthRow {
   double extension_mm = 0.0;       ///< true joint positions
   double theta_x_deg = 0.0;
   double theta_y_deg = 0.0;
-  double tool_normal_angle_deg = 0.0;   ///< tool axis to the surface normal under the plate
+  double tool_normal_angle_deg = 0.0;   ///< tool axis to the surface normal at the contact
   double plate_normal_angle_deg = 0.0;  ///< plate face to the surface under it
   double tcp_speed_mm_s = 0.0;          ///< pivot speed along the surface over the last cycle
   double flange_speed_mm_s = 0.0;       ///< robot flange speed over the last cycle
