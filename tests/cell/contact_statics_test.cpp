@@ -185,7 +185,12 @@ struct CurveCase {
   double radius_mm;       // of curvature at the point the tool aims at
   double contact_x;       // the crest (y = 60)
   double convex_half_mm;  // the curve is convex within this of the crest
+  double facet_mm;        // the profile's facets (0: an exact curve)
 };
+
+/// What a polyline of `facet_mm` facets adds: the plate may rest flat on a facet, up to half a
+/// facet's turn (facet / R) from the circle's normal under its face centre.
+double facet_bound_deg(const CurveCase& c) { return rad_to_deg(0.5 * c.facet_mm / c.radius_mm); }
 
 /// The point of the convex part of `c` whose normal is turned by `tilt_deg` about base y like
 /// tool_orient's axis: z'(x) = -tan(tilt) (bisection: z' falls with x on a crest).
@@ -210,7 +215,7 @@ std::vector<CurveCase> convex_cases() {
     // Wide enough for a normal 7 deg off the crest and the plate beside it.
     const double span = std::min(0.95 * r, r * std::sin(deg_to_rad(7.0)) + 40.0);
     cases.push_back({"cylinder R=" + std::to_string(static_cast<int>(r)), cylinder(r, true, span),
-                     r, 0.0, span});
+                     r, 0.0, span, 0.1});
   }
   // Sines at their crests: R = wavelength^2 / (4 pi^2 amplitude).
   for (const auto& [a, l] :
@@ -218,7 +223,7 @@ std::vector<CurveCase> convex_cases() {
     const double r = l * l / (4.0 * std::numbers::pi * std::numbers::pi * a);
     cases.push_back({"sine A=" + std::to_string(static_cast<int>(a)) +
                          " wavelength=" + std::to_string(static_cast<int>(l)),
-                     sine(a, l), r, 0.5 * l, 0.25 * l});
+                     sine(a, l), r, 0.5 * l, 0.25 * l, 0.0});
   }
   return cases;
 }
@@ -243,7 +248,8 @@ TEST(PlateStatics, OnConvexCylindersAndCrestsThePlateIsTangentUnderItsFaceCentre
         ASSERT_TRUE(r.contact.touching) << where;
         report(where, "plate deg", r.angle_deg, 0.0);
         EXPECT_LE(r.angle_deg, 0.0 + 0.6) << where;
-        EXPECT_LE(r.angle_deg, friction_bound_deg(model, c.radius_mm) + 0.05) << where;
+        EXPECT_LE(r.angle_deg, friction_bound_deg(model, c.radius_mm) + facet_bound_deg(c) + 0.05)
+            << where;
       }
     }
   }
@@ -261,7 +267,7 @@ TEST(PlateStatics, WithLittleFrictionTheConvexRestIsTheClosedFormOne) {
       const Orient o = tool_orient(tilt);
       const Vec3 pivot = point - h * tool_axis(o);
       const Rest r = settle(c.surface, flange_for_pivot(pivot, o, model), model, 10.0);
-      const double bound = friction_bound_deg(model, c.radius_mm) + 0.05;
+      const double bound = friction_bound_deg(model, c.radius_mm) + facet_bound_deg(c) + 0.05;
       report(c.name + ", mu 0.01, tool at " + std::to_string(tilt), "plate deg", r.angle_deg, 0.0);
       EXPECT_LE(r.angle_deg, bound) << c.name << ", tool at " << tilt << " deg";
       EXPECT_NEAR(r.joints.theta_y_deg, 0.0, bound) << c.name << ", tool at " << tilt << " deg";
@@ -373,6 +379,51 @@ TEST(PlateStatics, OnFlatGroundTheForceIsSteadyAndThePlateFlatEverywhereOnTheGri
 }
 
 // --- the shaft -----------------------------------------------------------------------------
+
+TEST(PlateStatics, TurningTheToolAboutThePivotLeavesThePlateFlatAndPressed) {
+  // The static step of theta_x as the robot executes it: the tool turns about the plate pivot
+  // (the TCP), here at 5 to 40 deg/s, on flat ground; the plate stays on the ground, flat, with
+  // the pneumatic force steady, the joint taking the turn. The turn starts and stops as a robot
+  // does, behind its servo's lag (the fast preset's, 12 ms first order: the shortest).
+  const ToolModel model = test::shipped_tool();
+  const Surface ground(test::flat_surface(300.0));
+  const Vec3 pivot(157.0, 157.0, model.tool.plate_thickness_mm);
+  for (const double rate_deg_s : {5.0, 20.0, 40.0}) {
+    auto flange_at = [&](double turn_deg) {
+      return flange_for_pivot(pivot, tool_orient(0.0, turn_deg), model);
+    };
+    auto created = ToolPhysics::create(ground, model, flange_at(0.0));
+    ASSERT_TRUE(created.ok()) << created.error();
+    ToolPhysics& p = *created.value();
+    for (int i = 0; i < 500; ++i) p.step(flange_at(0.0));
+    const double dt = p.timestep_s();
+    const int steps = static_cast<int>(std::lround(6.0 / rate_deg_s / dt));
+    double angle = 0.0, lo = 1e9, hi = -1e9, dz_lo = 1e9, dz_hi = -1e9;
+    constexpr double servo_lag_s = 0.012;
+    const double follow = 1.0 - std::exp(-dt / servo_lag_s);
+    double turn = 0.0;
+    for (int i = 1; i <= steps + 300; ++i) {
+      turn += follow * (rate_deg_s * dt * std::min(i, steps) - turn);
+      p.step(flange_at(turn));
+      angle = std::max(angle, plate_angle_deg(ground, p.plate_pose(), model));
+      lo = std::min(lo, p.contact().normal_force_N);
+      hi = std::max(hi, p.contact().normal_force_N);
+      dz_lo = std::min(dz_lo, p.joints().dz_mm);
+      dz_hi = std::max(dz_hi, p.joints().dz_mm);
+    }
+    const std::string where = "turning at " + std::to_string(rate_deg_s) + " deg/s";
+    const double expected_N = resting_force_N(model);
+    report(where, "plate deg", angle, 0.0);
+    report(where, "force lo N", lo, expected_N);
+    report(where, "force hi N", hi, expected_N);
+    report(where, "dz spread mm", dz_hi - dz_lo, 0.0);
+    EXPECT_LT(angle, 0.1) << where;
+    EXPECT_GE(lo, 0.95 * expected_N) << where;
+    EXPECT_LE(hi, 1.05 * expected_N) << where;
+    EXPECT_LT(dz_hi - dz_lo, 0.05) << where;
+    EXPECT_NEAR(std::abs(p.joints().theta_x_deg), 6.0, 0.1) << where;
+  }
+}
 
 TEST(PlateStatics, ShaftForceAndExtensionAtRestAreThePneumaticModels) {
   const ToolModel model = test::shipped_tool();

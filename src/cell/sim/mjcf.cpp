@@ -38,7 +38,10 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
   x.precision(17);
   x << "<mujoco model=\"contour-cell\">\n"
     << "  <compiler autolimits=\"true\" angle=\"radian\"/>\n"
-    << "  <option timestep=\"" << physics.timestep_s << "\"/>\n"
+    // Elliptic friction cones: with MuJoCo's default pyramids the plate's four corner contacts
+    // chatter (3 to 46 N) as soon as the tool turns on flat ground, with the box on a plane
+    // alike (PlateStatics.TurningTheToolAboutThePivotLeavesThePlateFlatAndPressed).
+    << "  <option timestep=\"" << physics.timestep_s << "\" cone=\"elliptic\"/>\n"
     << "  <default>\n"
     << "    <geom solref=\"" << tc << " 1\" solimp=\"0.95 0.99 0.0005\" friction=\""
     << tool.friction << " 0.005 0.0001\"/>\n"
@@ -52,7 +55,15 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
     << "  <worldbody>\n"
     << "    <geom name=\"surface\" type=\"hfield\" hfield=\"surface\" pos=\"" << hf.center_x_m
     << ' ' << hf.center_y_m << ' ' << hf.z_min_m << "\"/>\n"
-    << "    <body name=\"flange\" mocap=\"true\">\n"
+    // The flange: a free body whose pose and velocity the robot's executed motion prescribes
+    // every step (tool_physics.cpp), heavy enough that the tool's forces do not move it within a
+    // step. (A mocap body would be teleported without velocity: every step of a turning tool
+    // would then kick the plate on the ground.)
+    << "    <body name=\"flange\">\n"
+    << "      <freejoint name=\"flange\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << flange_mass_kg
+    << "\" diaginertia=\"" << flange_inertia_kg_m2 << ' ' << flange_inertia_kg_m2 << ' '
+    << flange_inertia_kg_m2 << "\"/>\n"
     << "      <body name=\"shaft\" pos=\"0 0 " << tool.l_mid_mm * mm << "\">\n"
     << "        <joint name=\"dz\" type=\"slide\" axis=\"0 0 1\" range=\"" << -tool.stroke_mm * mm
     << ' ' << tool.stroke_mm * mm << "\" damping=\"" << tool.slide_damping_N_s_per_m << "\"/>\n"

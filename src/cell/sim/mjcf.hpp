@@ -3,15 +3,15 @@
 // parameters and the surface's height grid (MuJoCo units: m, kg, s, rad):
 //   world
 //   ├─ surface   height field geom; elevations are filled into hfield_data after loading
-//   └─ flange    mocap body, driven by the robot's executed flange pose (tool z towards the
-//   surface)
+//   └─ flange    free body, its pose and velocity prescribed every step by the robot's executed
+//                flange pose (tool z towards the surface); heavy, so that within a step the
+//                tool's forces do not move it
 //      └─ shaft  slide joint "dz" along tool z (+-stroke, origin at mid stroke = the TCP L_mid),
 //         │      pushed out by the constant-force actuator "pneumatic"
 //         └─ gimbal   hinge "theta_x" about tool x (+-range, light spring)
 //            └─ plate hinge "theta_y" about the new y (+-range, light spring); a box below the
-//                     pivot, touching the surface through a 3 x 3 grid of small spheres on its
-//                     face (MuJoCo's box-heightfield pair makes spurious side-wall contacts at
-//                     cell edges; spheres do not)
+//                     pivot whose face touches the surface (plate_collision.hpp: its own entry
+//                     in MuJoCo's collision table)
 // The joint order (x, then y) turns the plate about the tool x axis, then about the new y axis.
 #include <string>
 
@@ -19,6 +19,12 @@
 #include "contourd/cell/sim/surface.hpp"
 
 namespace contourd::cell {
+
+/// The flange body: far heavier than the tool (0.3 kg), so that its free joint moves as the
+/// robot prescribes and the tool's reaction changes its velocity by less than 1e-6 of the
+/// tool's in a step.
+constexpr double flange_mass_kg = 1.0e6;
+constexpr double flange_inertia_kg_m2 = 1.0e4;
 
 /// Where the height field sits: MuJoCo scales hfield_data (0..1) by elevation_m above z_min_m.
 struct HfieldPlacement {
@@ -28,8 +34,8 @@ struct HfieldPlacement {
 
 HfieldPlacement place_hfield(const HeightGrid& grid);
 
-/// The model text. Names used by the physics: geoms "surface", "contact_K" (K = 0..8), bodies
-/// "flange", "shaft", "plate", joints "dz", "theta_x", "theta_y", actuator "pneumatic".
+/// The model text. Names used by the physics: geoms "surface", "plate", bodies "flange",
+/// "shaft", "plate", joints "flange" (free), "dz", "theta_x", "theta_y", actuator "pneumatic".
 std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, const HeightGrid& grid,
                        const HfieldPlacement& placement);
 

@@ -66,11 +66,17 @@ util::Result<std::unique_ptr<ToolPhysics>> ToolPhysics::create(const Surface& su
   p->dof_dz_ = p->m_->jnt_dofadr[p->joint_dz_];
   p->qpos_theta_x_ = p->m_->jnt_qposadr[mj_name2id(p->m_, mjOBJ_JOINT, "theta_x")];
   p->qpos_theta_y_ = p->m_->jnt_qposadr[mj_name2id(p->m_, mjOBJ_JOINT, "theta_y")];
-  p->mocap_ = p->m_->body_mocapid[p->flange_body_];
+  const int flange_joint = mj_name2id(p->m_, mjOBJ_JOINT, "flange");
+  p->qpos_flange_ = p->m_->jnt_qposadr[flange_joint];
+  p->dof_flange_ = p->m_->jnt_dofadr[flange_joint];
+  // The robot holds its flange up: gravity on the heavy flange body is cancelled, so that the
+  // tool feels its own weight only.
+  p->d_->xfrc_applied[6 * p->flange_body_ + 2] = -p->m_->opt.gravity[2] * flange_mass_kg;
   p->d_->ctrl[mj_name2id(p->m_, mjOBJ_ACTUATOR, "pneumatic")] = model.tool.force_N;
 
-  // Start square, at mid stroke, with the flange where the robot stands.
-  p->set_flange(flange);
+  // Start square, at mid stroke, with the flange where the robot stands, at rest.
+  p->prescribe_flange(flange, flange);
+  p->last_flange_ = flange;
   mj_forward(p->m_, p->d_);
   return p;
 }
@@ -82,26 +88,40 @@ ToolPhysics::~ToolPhysics() {
 }
 
 void ToolPhysics::step(const Pose& flange) {
-  set_flange(flange);
+  prescribe_flange(last_flange_, flange);
+  last_flange_ = flange;
   timespec before{};
   timespec after{};
   clock_gettime(CLOCK_MONOTONIC, &before);  // the vDSO: no system call per step
   mj_step(m_, d_);
+  // mj_step leaves the bodies' poses where the step began; the joints have moved on. Poses at
+  // the joints' new positions, so that what is read after a step is one instant.
+  mj_kinematics(m_, d_);
   clock_gettime(CLOCK_MONOTONIC, &after);
   step_wall_s_ += static_cast<double>(after.tv_sec - before.tv_sec) +
                   static_cast<double>(after.tv_nsec - before.tv_nsec) * 1e-9;
   ++steps_taken_;
 }
 
-void ToolPhysics::set_flange(const Pose& flange) {
-  // MuJoCo's quaternions are scalar first, like RAPID's orient.
-  double* pos = d_->mocap_pos + 3 * mocap_;
-  double* quat = d_->mocap_quat + 4 * mocap_;
-  for (int i = 0; i < 3; ++i) pos[i] = flange.trans[i] / mm_per_m;
-  quat[0] = flange.rot.q1;
-  quat[1] = flange.rot.q2;
-  quat[2] = flange.rot.q3;
-  quat[3] = flange.rot.q4;
+void ToolPhysics::prescribe_flange(const Pose& from, const Pose& to) {
+  // The free joint at `from` with the velocity that takes it to `to` in one step: the tool's
+  // joints then see the robot's motion as motion, not as a jump. (MuJoCo's quaternions are
+  // scalar first, like RAPID's orient.)
+  const double dt = m_->opt.timestep;
+  double* q = d_->qpos + qpos_flange_;
+  double* v = d_->qvel + dof_flange_;
+  const mjtNum q_from[4] = {from.rot.q1, from.rot.q2, from.rot.q3, from.rot.q4};
+  const mjtNum q_to[4] = {to.rot.q1, to.rot.q2, to.rot.q3, to.rot.q4};
+  for (int i = 0; i < 3; ++i) {
+    q[i] = from.trans[i] / mm_per_m;
+    v[i] = (to.trans[i] - from.trans[i]) / mm_per_m / dt;
+  }
+  for (int i = 0; i < 4; ++i) q[3 + i] = q_from[i];
+  // The turn from `from` to `to` in the flange's own frame (q_from * turn = q_to), per second:
+  // a free joint's angular velocity is in its body's frame.
+  mjtNum turn[3];
+  mju_subQuat(turn, q_to, q_from);
+  for (int i = 0; i < 3; ++i) v[3 + i] = turn[i] / dt;
 }
 
 JointPositions ToolPhysics::joints() const {

@@ -1,6 +1,7 @@
 #pragma once
 // MuJoCo 2.2.2 simulation of the compliant tool on the surface (model: mjcf.hpp). The robot's
-// executed flange pose drives the mocap body; step() advances one physics time step. All poses in
+// executed flange pose prescribes the flange body's pose and velocity; step() advances one
+// physics time step. All poses in
 // and out are in the robot base frame, mm. No allocation after create().
 #include <memory>
 #include <string>
@@ -53,7 +54,7 @@ class ToolPhysics {
   double shaft_force_N() const;
   /// The plate pivot (the physical TCP) and its frame: origin at the pivot, axes of the plate.
   Pose plate_pose() const;
-  /// The flange as the physics has it (the mocap body).
+  /// The flange as the physics has it (the flange body).
   Pose flange_pose() const;
   double time_s() const;
   double timestep_s() const;
@@ -69,7 +70,7 @@ class ToolPhysics {
   double step_wall_s_ = 0.0;
   unsigned long long steps_taken_ = 0;
   Pose body_pose(int body) const;
-  void set_flange(const Pose& flange);
+  void prescribe_flange(const Pose& from, const Pose& to);
 
   Surface surface_;  ///< what the plate's face collides with (plate_collision.hpp)
   bool registered_ = false;
@@ -81,7 +82,8 @@ class ToolPhysics {
   int plate_body_ = -1;
   int qpos_dz_ = -1, qpos_theta_x_ = -1, qpos_theta_y_ = -1;
   int joint_dz_ = -1, dof_dz_ = -1;
-  int mocap_ = -1;
+  int qpos_flange_ = -1, dof_flange_ = -1;
+  Pose last_flange_;
 };
 
 }  // namespace contourd::cell
