@@ -57,4 +57,6 @@ physics:
   settle_s: 0.5                    # Simulated before the robot accepts a client.
   hfield_spacing_mm: 1.0           # Height-field sampling of sine and profile surfaces along x
                                    # (coarser facets make the plate hop over their edges).
-  contact_time_constant_s: 0.003   # MuJoCo solref time constant of the contacts and joint limits.
+  contact_time_constant_s: 0.006   # MuJoCo solref time constant of the plate's contacts: softer
+                                   # than 3 ms, the plate dragged at 150 mm/s no longer chatters.
+  limit_time_constant_s: 0.003     # ... of the joints' end stops.

@@ -165,11 +165,16 @@ bool read_physics(MapReader& root, PhysicsParams& p) {
   ok &= read(m, "settle_s", p.settle_s, between(0, 10, "s"));
   ok &= read(m, "hfield_spacing_mm", p.hfield_spacing_mm, between(0.5, 50, "mm"));
   ok &= read(m, "contact_time_constant_s", p.contact_time_constant_s, between(0.0002, 0.1, "s"));
-  if (ok && p.contact_time_constant_s < 2.0 * p.timestep_s) {
-    m.diagnostics().add(m.mark_of("contact_time_constant_s"), m.path_of("contact_time_constant_s"),
-                        "must be at least twice timestep_s (" + yaml::format_number(p.timestep_s) +
-                            " s), or MuJoCo's contacts become unstable");
-    ok = false;
+  ok &= read(m, "limit_time_constant_s", p.limit_time_constant_s, between(0.0002, 0.1, "s"));
+  for (const auto& [key, value] : {std::pair{"contact_time_constant_s", p.contact_time_constant_s},
+                                   std::pair{"limit_time_constant_s", p.limit_time_constant_s}}) {
+    if (ok && value < 2.0 * p.timestep_s) {
+      m.diagnostics().add(m.mark_of(key), m.path_of(key),
+                          "must be at least twice timestep_s (" +
+                              yaml::format_number(p.timestep_s) +
+                              " s), or MuJoCo's constraints become unstable");
+      ok = false;
+    }
   }
   m.finish();
   return ok;

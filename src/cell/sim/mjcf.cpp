@@ -34,6 +34,7 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
   const double thick = tool.plate_thickness_mm * mm;
   const double range = tool.angle_range_deg * deg;
   const double tc = physics.contact_time_constant_s;
+  const double tl = physics.limit_time_constant_s;
   std::ostringstream x;
   x.precision(17);
   x << "<mujoco model=\"contour-cell\">\n"
@@ -45,7 +46,7 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
     << "  <default>\n"
     << "    <geom solref=\"" << tc << " 1\" solimp=\"0.95 0.99 0.0005\" friction=\""
     << tool.friction << " 0.005 0.0001\"/>\n"
-    << "    <joint solreflimit=\"" << tc << " 1\" solimplimit=\"0.95 0.99 0.0005\"/>\n"
+    << "    <joint solreflimit=\"" << tl << " 1\" solimplimit=\"0.95 0.99 0.0005\"/>\n"
     << "  </default>\n"
     << "  <asset>\n"
     << "    <hfield name=\"surface\" nrow=\"" << grid.nrow << "\" ncol=\"" << grid.ncol
@@ -54,16 +55,17 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
     << "  </asset>\n"
     << "  <worldbody>\n"
     << "    <geom name=\"surface\" type=\"hfield\" hfield=\"surface\" pos=\"" << hf.center_x_m
-    << ' ' << hf.center_y_m << ' ' << hf.z_min_m << "\"/>\n"
+    << ' ' << hf.center_y_m << ' ' << hf.z_min_m
+    << "\"/>\n"
     // The flange: a free body whose pose and velocity the robot's executed motion prescribes
     // every step (tool_physics.cpp), heavy enough that the tool's forces do not move it within a
     // step. (A mocap body would be teleported without velocity: every step of a turning tool
     // would then kick the plate on the ground.)
     << "    <body name=\"flange\">\n"
     << "      <freejoint name=\"flange\"/>\n"
-    << "      <inertial pos=\"0 0 0\" mass=\"" << flange_mass_kg
-    << "\" diaginertia=\"" << flange_inertia_kg_m2 << ' ' << flange_inertia_kg_m2 << ' '
-    << flange_inertia_kg_m2 << "\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << flange_mass_kg << "\" diaginertia=\""
+    << flange_inertia_kg_m2 << ' ' << flange_inertia_kg_m2 << ' ' << flange_inertia_kg_m2
+    << "\"/>\n"
     << "      <body name=\"shaft\" pos=\"0 0 " << tool.l_mid_mm * mm << "\">\n"
     << "        <joint name=\"dz\" type=\"slide\" axis=\"0 0 1\" range=\"" << -tool.stroke_mm * mm
     << ' ' << tool.stroke_mm * mm << "\" damping=\"" << tool.slide_damping_N_s_per_m << "\"/>\n"

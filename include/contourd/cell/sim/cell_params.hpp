@@ -86,7 +86,8 @@ struct PhysicsParams {
   double timestep_s = 0.0;
   double settle_s = 0.0;                 ///< simulated before the robot accepts a client
   double hfield_spacing_mm = 0.0;        ///< sampling of sine/profile surfaces along x
-  double contact_time_constant_s = 0.0;  ///< MuJoCo solref time constant (contacts, limits)
+  double contact_time_constant_s = 0.0;  ///< MuJoCo solref time constant of the plate's contacts
+  double limit_time_constant_s = 0.0;    ///< ... of the joints' end stops
 };
 
 struct ToolModel {
