@@ -196,14 +196,15 @@ TEST(ClosedLoop, TheTruthJudgesEveryPhysicsStepNotOnlyTheSamples) {
 }
 
 TEST(ClosedLoop, AnEdgesImpactSpikeDoesNotTripMotionSupervision) {
-  // A 4 mm drop across the path. The plate lands on the lower level with a
+  // A 2 mm ledge across the path, rising over 1 mm: the plate's leading edge runs into it with a
   // contact force spike of a millisecond or two, far above tool.collision_force_N, while the
-  // shaft is mid-stroke: the robot's motors feel only the shaft (pneumatic force, damping, end
-  // stop), so the run goes on to the far end.
+  // shaft gives way within its stroke: the robot's motors feel only the shaft (pneumatic force,
+  // damping, end stop), so the run goes on to the far end. (A flat plate landing after a 4 mm
+  // drop, the cell's drop scenario, stays far below the limit: its contact is no point.)
   TempDir dir;
-  SurfaceSpec drop;
-  drop.shape = ProfileSpec{70.0, {{0.0, 0.0}, {200.0, 0.0}, {201.0, -4.0}, {400.0, -4.0}}};
-  CellSetup setup = test::make_setup(drop, "paper", dir, 30.0, 1);
+  SurfaceSpec ledge;
+  ledge.shape = ProfileSpec{70.0, {{0.0, 0.0}, {200.0, 0.0}, {201.0, 2.0}, {400.0, 2.0}}};
+  CellSetup setup = test::make_setup(ledge, "paper", dir, 30.0, 1);
   double peak_plate_force_N = 0.0, peak_shaft_force_N = 0.0;
   setup.after_step = [&](const Cell& c) {
     peak_plate_force_N = std::max(peak_plate_force_N, c.physics().contact().normal_force_N);
@@ -212,7 +213,7 @@ TEST(ClosedLoop, AnEdgesImpactSpikeDoesNotTripMotionSupervision) {
   test::CellThread cell(setup, ClockKind::lockstep);
   drive(cell.port(), setup, Controller{});
   const EndReason reason = cell.join().reason;
-  std::printf("4 mm drop: %s; peak plate contact force %.0f N, peak shaft force %.0f N\n",
+  std::printf("2 mm ledge: %s; peak plate contact force %.0f N, peak shaft force %.0f N\n",
               to_string(reason), peak_plate_force_N, peak_shaft_force_N);
   EXPECT_EQ(reason, EndReason::far_end);
   EXPECT_GT(peak_plate_force_N, setup.tool.tool.collision_force_N)
