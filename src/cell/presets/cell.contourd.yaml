@@ -62,9 +62,11 @@ control:
     integral_limit_deg: 0.0
     output_limit_deg: 3.0
   # The predictive mode, off unless a scenario turns it on (control.prediction.enabled), with the
-  # horizon as tuned on the paper's object (the servo lag is each timing's).
+  # horizon as tuned on the paper's object and the two-wave object (the servo lag is each
+  # timing's). 13 on the cell with the flat plate: at 14 the two-wave object's crests take the
+  # plate to its joint limit (range 0.978), at 12 the paper's object at 100 mm/s falls below 80.
   prediction:
-    horizon_growth_mm_s: 14.0
+    horizon_growth_mm_s: 13.0
     max_turn_deg: 9.0
 motion:
   mode: programmed
