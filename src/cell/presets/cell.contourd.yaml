@@ -63,8 +63,9 @@ control:
     output_limit_deg: 3.0
   # The predictive mode, off unless a scenario turns it on (control.prediction.enabled), with the
   # horizon as tuned on the paper's object and the two-wave object (the servo lag is each
-  # timing's). 13 on the cell with the flat plate: at 14 the two-wave object's crests take the
-  # plate to its joint limit (range 0.978), at 12 the paper's object at 100 mm/s falls below 80.
+  # timing's): a faster growth takes the plate to its joint limit on the two-wave crests, a
+  # slower one keeps the paper's object at 100 mm/s below the predictive mode's goal
+  # (tests/cell/predictive_experiments_test.py).
   prediction:
     horizon_growth_mm_s: 13.0
     max_turn_deg: 9.0

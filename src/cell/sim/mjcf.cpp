@@ -40,8 +40,8 @@ std::string build_mjcf(const ToolParams& tool, const PhysicsParams& physics, con
   x << "<mujoco model=\"contour-cell\">\n"
     << "  <compiler autolimits=\"true\" angle=\"radian\"/>\n"
     // Elliptic friction cones: with MuJoCo's default pyramids the plate's four corner contacts
-    // chatter (3 to 46 N) as soon as the tool turns on flat ground, with the box on a plane
-    // alike (PlateStatics.TurningTheToolAboutThePivotLeavesThePlateFlatAndPressed).
+    // chatter as soon as the tool turns on flat ground, MuJoCo's own box on a plane alike
+    // (PlateStatics.TurningTheToolAboutThePivotLeavesThePlateFlatAndPressed).
     << "  <option timestep=\"" << physics.timestep_s << "\" cone=\"elliptic\"/>\n"
     << "  <default>\n"
     << "    <geom solref=\"" << tc << " 1\" solimp=\"0.95 0.99 0.0005\" friction=\""

@@ -14,7 +14,8 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr double edge_pitch_mm = 2.0;
 constexpr double area_pitch_mm = 4.0;
 constexpr int max_area_intervals = 32;
-/// A refined minimum is located to this, mm (0.001 mm of lever on a 158 mm crest: 0.0004 deg).
+/// A refined minimum is located to this, mm: as lever on a crest of radius R it moves the plate by
+/// tolerance / R, far below any angle the truth reports.
 constexpr double tolerance_mm = 1e-3;
 /// An interior minimum is kept only if the gap rises this much 1 mm away in every direction
 /// (mm): along a crest line or on a plateau the edges' points carry the face instead.
