@@ -278,10 +278,14 @@ safety:
   max_rotation_step_deg: 3.0 # Per-cycle rotation clamp applied before encoding, deg; more than 0,
                              # up to 30. default: 3
   # Box for the accumulated motion from the start pose, in the tool frame at start, mm: [min, max]
-  # with min less than max, and containing 0 (the start pose).
-  workspace_x_mm: [-1000.0, 1000.0]  # default: [-1000, 1000]
-  workspace_y_mm: [-1000.0, 1000.0]  # default: [-1000, 1000]
-  workspace_z_mm: [-300.0, 300.0]    # default: [-300, 300]
+  # with min less than max, and containing 0 (the start pose). At its faces the tool holds its
+  # position (tangential motion stops), where the RAPID module would stop the program: keep it
+  # inside the module's MAX_OFFSET_MM (500 mm from the start on each axis of wobj0). This box is
+  # inside for any start orientation (its farthest corner, 487 mm, plus the module's dz range of
+  # 12 mm); for an orientation you know, each base axis may take up to 500 mm less 12.
+  workspace_x_mm: [-460.0, 460.0]    # default: [-460, 460]
+  workspace_y_mm: [-125.0, 125.0]    # default: [-125, 125]
+  workspace_z_mm: [-100.0, 100.0]    # default: [-100, 100]
 
 realtime:
   sched_fifo: true           # Run the cycle thread SCHED_FIFO; true | false. default: true

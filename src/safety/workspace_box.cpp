@@ -1,5 +1,7 @@
 #include "workspace_box.hpp"
 
+#include <algorithm>
+
 #include "contourd/control/conventions.hpp"
 
 namespace contourd::safety {
@@ -25,8 +27,27 @@ bool WorkspaceBox::admit(protocol::CommandFrame& frame) {
     pose_ = next;
     return true;
   }
-  frame.ddx_mm = frame.ddy_mm = frame.ddz_mm = 0.0f;
-  pose_.linear() = pose_.linear() * step.linear();
+  // From inside, the step goes as far as the box's face (the largest fraction of its translation
+  // that stays inside: the box is convex), so that the tool stops at the face and not up to one
+  // step short of it; from outside, no translation.
+  double fraction = 0.0;
+  if (now_out == 0.0) {
+    const Eigen::Vector3d from = pose_.translation();
+    const Eigen::Vector3d move = next.translation() - from;
+    fraction = 1.0;
+    for (int i = 0; i < 3; ++i) {
+      if (from[i] + move[i] > max_mm_[i])
+        fraction = std::min(fraction, (max_mm_[i] - from[i]) / move[i]);
+      if (from[i] + move[i] < min_mm_[i])
+        fraction = std::min(fraction, (min_mm_[i] - from[i]) / move[i]);
+    }
+    fraction = std::clamp(fraction, 0.0, 1.0);
+  }
+  frame.ddx_mm = static_cast<float>(frame.ddx_mm * fraction);
+  frame.ddy_mm = static_cast<float>(frame.ddy_mm * fraction);
+  frame.ddz_mm = static_cast<float>(frame.ddz_mm * fraction);
+  step.translation() = Eigen::Vector3d(frame.ddx_mm, frame.ddy_mm, frame.ddz_mm);
+  pose_ = pose_ * step;
   return false;
 }
 

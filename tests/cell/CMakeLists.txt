@@ -48,6 +48,12 @@ add_test(NAME cell.run_scenario
           ${CMAKE_SOURCE_DIR} $<TARGET_FILE:contour-cell> $<TARGET_FILE:contourd>)
 set_tests_properties(cell.run_scenario PROPERTIES TIMEOUT 180)
 
+# Every shipped configuration's workspace box inside the RAPID modules' own bound.
+add_test(NAME cell.workspace_bounds
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workspace_bounds_test.py
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(cell.workspace_bounds PROPERTIES TIMEOUT 120)
+
 # The paper's experiments, asserted from the cell's ground truth.
 add_test(NAME cell.paper_experiments
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.py

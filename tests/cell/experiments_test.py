@@ -2,10 +2,12 @@
 """The paper's experiments, rerun in lockstep against the virtual cell, asserted from the
 ground truth of summary.json (README.md, "The paper's experiments"):
 
-- static step tests per axis (paper 5.1): overshoot < 10 %, no secondary overshoot; the dz step
-  again with EGM, rising faster;
-- dynamic test on the paper's object at 75 and 100 mm/s (paper 5.2): the run completes (the
-  plate reaches the far end), contact, range and flatness kept at every physics step, no fault;
+- static step tests per axis (paper 5.1): overshoot < 5 %, no secondary overshoot (< 1 %, at the
+  physics rate), for each of the seeds 1-5 of the cell's move-time variation; the dz step again
+  with EGM, rising faster;
+- dynamic test on the paper's object at 75 and 100 mm/s (paper 5.2), for each seed: the run
+  completes (the plate reaches the far end), contact, range and flatness kept at every physics
+  step, no fault;
 - a 4 mm drop across the path at 75 mm/s: the landing does not stop the robot, the run completes;
 - the same at 75 and 100 mm/s without compensation (mode manual): the shaft reaches its end stop
   within 20 cycles of the start of motion (what README.md says of the `manual` rows);
@@ -13,12 +15,13 @@ ground truth of summary.json (README.md, "The paper's experiments"):
   and the motion priority holds the robot back far less than at the paper's 150 ms;
 - the same with EGM (rapid/ContourEGM.mod, 4 ms): kept, a shorter measured lag from command to
   motion than the socket module's fastest, and a higher mean speed;
-- determinism: the same scenario and seed twice give a byte-identical truth.csv, also for a
-  scripted joystick and with both cores busy during one of the runs (every input of a lockstep
-  run follows the robot's clock, none the PC's).
+- determinism: every lockstep scenario in tools/scenarios (EGM and the scripted joysticks
+  included) gives a byte-identical truth.csv idle and with both cores busy (every input of a
+  lockstep run follows the robot's clock, none the PC's).
 
     experiments_test.py SOURCE_DIR BUILD_DIR
 """
+import glob
 import math
 import os
 import re
@@ -32,18 +35,19 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 from harness import failure_context, paths, results, scenario as scenarios, yaml_text  # noqa: E402
 from harness.errors import EXIT_INCOMPLETE  # noqa: E402
-from traverse_checks import assert_kept  # noqa: E402
+from traverse_checks import SEEDS, assert_kept, scenario_path  # noqa: E402
 
 SOURCE, BUILD = sys.argv[1], sys.argv[2]
 WORK = tempfile.mkdtemp(prefix="contourd-experiments-")
 
 
-def run(scenario, out_name=None, may_end_early=False, clock="lockstep"):
-    """tools/run-scenario on tools/scenarios/SCENARIO.yaml in lockstep (or `clock`): (summary,
-    out dir). A run that ends before its planned end (exit 3) is a failure unless
-    `may_end_early`."""
-    out = os.path.join(WORK, out_name or scenario)
-    result = subprocess.run(scenarios.command(paths.scenario(scenario), out, BUILD, clock),
+def run(scenario, out_name=None, may_end_early=False, clock="lockstep", seed=None):
+    """tools/run-scenario on tools/scenarios/SCENARIO.yaml in lockstep (or `clock`), with its own
+    seed or `seed`: (summary, out dir). A run that ends before its planned end (exit 3) is a
+    failure unless `may_end_early`."""
+    out = os.path.join(WORK, out_name or (scenario if seed is None else f"{scenario}-seed{seed}"))
+    result = subprocess.run(scenarios.command(scenario_path(scenario, seed, WORK), out, BUILD,
+                                              clock),
                             capture_output=True, text=True, timeout=300)
     if result.returncode != 0 and not (may_end_early and result.returncode == EXIT_INCOMPLETE):
         raise AssertionError(f"run-scenario {scenario} failed ({result.returncode}):\n"
@@ -52,26 +56,34 @@ def run(scenario, out_name=None, may_end_early=False, clock="lockstep"):
 
 
 class StaticStepTests(unittest.TestCase):
-    def check(self, scenario):
-        s, _ = run(scenario)
+    def check(self, scenario, seed=None):
+        s, _ = run(scenario, seed=seed)
+        where = f"{scenario}, seed {seed if seed is not None else 'its own'}"
         self.assertGreaterEqual(s["steps"], 4, "several set-point steps were analysed")
-        self.assertLess(s["overshoot_pct"], 10.0)
-        # "No secondary overshoot": below the ADC's noise floor (1 % of the step).
-        self.assertLess(s["secondary_overshoot_pct"], 1.0)
-        self.assertTrue(s["completed"], f"ended with {s['end']}")
-        self.assertEqual(s["contact_fraction"], 1.0)
-        self.assertEqual(s["flat_fraction"], 1.0, "the plate stays flat on the surface")
-        self.assertEqual(s["faults"], 0)
+        # The paper's criterion is 10 %; the cell's gains are tuned for below 5 %.
+        self.assertLess(s["overshoot_pct"], 5.0, where)
+        # "No secondary overshoot": below 1 % of the step, from the truth's extremes of every
+        # physics step (no exemption for the plate's rocking).
+        self.assertLess(s["secondary_overshoot_pct"], 1.0, where)
+        self.assertTrue(s["completed"], f"{where}: ended with {s['end']}")
+        self.assertEqual(s["contact_fraction"], 1.0, where)
+        self.assertEqual(s["flat_fraction"], 1.0, f"{where}: the plate stays flat on the surface")
+        self.assertEqual(s["faults"], 0, where)
         return s
 
+    def check_every_seed(self, scenario):
+        for seed in SEEDS:
+            with self.subTest(seed=seed):
+                self.check(scenario, seed)
+
     def test_dz(self):
-        self.check("step-dz")
+        self.check_every_seed("step-dz")
 
     def test_theta_x(self):
-        self.check("step-theta-x")
+        self.check_every_seed("step-theta-x")
 
     def test_theta_y(self):
-        self.check("step-theta-y")
+        self.check_every_seed("step-theta-y")
 
     def test_dz_with_egm(self):
         # The same step through EGM (4 ms, tens of ms of lag): the same criteria, a faster rise.
@@ -88,16 +100,20 @@ def stroke_mm():
 
 
 class DynamicTests(unittest.TestCase):
-    def check_kept(self, scenario):
-        s, _ = run(scenario)
+    def check_kept(self, scenario, seed=None):
+        s, _ = run(scenario, seed=seed)
         assert_kept(self, s)
         return s
 
     def test_75_mm_s(self):
-        self.check_kept("dynamic-75-programmed")
+        for seed in SEEDS:
+            with self.subTest(seed=seed):
+                self.check_kept("dynamic-75-programmed", seed)
 
     def test_100_mm_s(self):
-        self.check_kept("dynamic-100-programmed")
+        for seed in SEEDS:
+            with self.subTest(seed=seed):
+                self.check_kept("dynamic-100-programmed", seed)
 
     def test_100_mm_s_with_the_fast_timing_is_kept_and_faster(self):
         fast = self.check_kept("dynamic-100-fast")
@@ -167,8 +183,12 @@ class RealTimeEgm(unittest.TestCase):
         m = re.search(r"EGM: (\d+) EgmRobot sent \(0 refused\), (\d+) EgmSensor taken, "
                       r"0 datagrams ignored, 0 from elsewhere", log)
         self.assertIsNotNone(m, log)
-        self.assertGreater(int(m.group(2)), 0.9 * int(m.group(1)))
-        if not s["completed"]:
+        self.assertGreater(int(m.group(2)), 0, "contourd answered")
+        if s["completed"]:
+            # A run that went through was answered throughout (a fault stops the answers for a
+            # while: the module's sessions restart after the PC fell silent).
+            self.assertGreater(int(m.group(2)), 0.9 * int(m.group(1)))
+        else:
             self.assertGreater(s["faults"], 0, f"ended with {s['end']} and no fault latched")
 
 
@@ -192,27 +212,35 @@ def truth(out):
 
 
 class Determinism(unittest.TestCase):
-    def check_same_truth(self, scenario):
-        # Whether the run completes is the other tests' business: here the truth must not move.
-        _, idle = run(scenario, scenario + "-idle", may_end_early=True)
+    # Every scenario in tools/scenarios that runs in lockstep (sync from the robot's status frames
+    # or EgmRobot datagrams) and lasts at most this long: the long demonstrations (live-demo,
+    # soak-fast) run on the wall clock in their own tests.
+    LONGEST_S = 60.0
+
+    def test_every_lockstep_scenario_gives_the_same_truth_on_a_loaded_machine(self):
+        # Whether a run completes is the other tests' business: here the truth must not move. All
+        # idle first, then all with every core busy.
+        daemon = os.path.join(BUILD, "bin", "contourd")
+        cell = os.path.join(BUILD, "bin", "contour-cell")
+        names = []
+        for path in sorted(glob.glob(os.path.join(SOURCE, "tools", "scenarios", "*.yaml"))):
+            described, _ = scenarios.describe(cell, path)
+            lines = scenarios.effective_config(daemon, scenarios.daemon_sources(described))
+            if (scenarios.choose_clock(lines) == "lockstep" and
+                    float(described["duration_s"]) <= self.LONGEST_S):
+                names.append(os.path.basename(path)[:-len(".yaml")])
+        self.assertIn("dynamic-100-egm", names, "EGM is among them")
+        self.assertIn("dynamic-75-shared", names, "a scripted joystick is among them")
+        idle = {name: truth(run(name, name + "-idle", may_end_early=True)[1]) for name in names}
         with Busy():
-            _, busy = run(scenario, scenario + "-busy", may_end_early=True)
-        self.assertEqual(truth(idle), truth(busy),
-                         f"{scenario}: the truth differs between an idle and a loaded machine")
-
-    def test_programmed_direction(self):
-        self.check_same_truth("dynamic-75-programmed")
-
-    def test_scripted_joystick_in_shared_mode(self):
-        self.check_same_truth("dynamic-75-shared")
-
-    def test_scripted_joystick_in_manual_mode(self):
-        self.check_same_truth("dynamic-100-manual")
-
-    def test_egm(self):
-        # Every EgmSensor is waited for at its simulated instant, whatever the machine's load.
-        self.check_same_truth("dynamic-100-egm")
+            busy = {name: truth(run(name, name + "-busy", may_end_early=True)[1])
+                    for name in names}
+        for name in names:
+            with self.subTest(scenario=name):
+                self.assertEqual(idle[name], busy[name],
+                                 f"{name}: the truth differs between an idle and a loaded machine")
 
 
 if __name__ == "__main__":
-    unittest.main(argv=[sys.argv[0]], testRunner=failure_context.runner(WORK, verbosity=2))
+    unittest.main(argv=[sys.argv[0]] + sys.argv[3:],
+                  testRunner=failure_context.runner(WORK, verbosity=2))

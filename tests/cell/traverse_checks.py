@@ -1,5 +1,20 @@
-"""What "kept" means for a traverse of the virtual cell, asserted from its summary.json: shared by
-the paper's experiments and the predictive mode's."""
+"""What "kept" means for a traverse of the virtual cell, asserted from its summary.json, and the
+seeds a goal must hold for: shared by the paper's experiments and the predictive mode's."""
+import os
+
+from harness import paths, scenario as scenarios
+
+# The cell's move-time variation (src/cell/README.md) follows the scenario's seed: a goal holds for
+# each of these, not for one lucky draw.
+SEEDS = (1, 2, 3, 4, 5)
+
+
+def scenario_path(name, seed, work):
+    """tools/scenarios/NAME.yaml, or for a seed other than its own a copy with that seed in WORK."""
+    path = paths.scenario(name)
+    if seed is None:
+        return path
+    return scenarios.with_values(path, {"seed": seed}, os.path.join(work, f"{name}-seed{seed}-in"))
 
 
 def assert_kept(test, s):

@@ -93,7 +93,7 @@ TEST(ConfigLoaderValues, ShippedConfigLoadsWithItsValues) {
   EXPECT_DOUBLE_EQ(c.telemetry.rotate_size_mb, 100.0);
   EXPECT_EQ(c.telemetry.keep_files, 10);
   EXPECT_TRUE(c.telemetry.rotate_at_start);
-  EXPECT_DOUBLE_EQ(c.safety.workspace_z_mm[0], -300.0);
+  EXPECT_DOUBLE_EQ(c.safety.workspace_z_mm[0], -100.0);
   EXPECT_EQ(c.realtime.priority, 80);
   EXPECT_EQ(c.service.lock_file, "/run/contourd/contourd.lock");
 }
@@ -361,8 +361,9 @@ TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   EXPECT_EQ(c.hmi, HmiConfig{});  // on, 127.0.0.1:8080, read-only
   EXPECT_DOUBLE_EQ(c.safety.max_step_mm, 20.0);
   EXPECT_DOUBLE_EQ(c.safety.max_rotation_step_deg, 3.0);
-  EXPECT_EQ(c.safety.workspace_x_mm, (std::array<double, 2>{-1000.0, 1000.0}));
-  EXPECT_EQ(c.safety.workspace_z_mm, (std::array<double, 2>{-300.0, 300.0}));
+  EXPECT_EQ(c.safety.workspace_x_mm, (std::array<double, 2>{-460.0, 460.0}));
+  EXPECT_EQ(c.safety.workspace_y_mm, (std::array<double, 2>{-125.0, 125.0}));
+  EXPECT_EQ(c.safety.workspace_z_mm, (std::array<double, 2>{-100.0, 100.0}));
   EXPECT_TRUE(c.realtime.sched_fifo);
   EXPECT_EQ(c.realtime.priority, 80);
   EXPECT_TRUE(c.realtime.lock_memory);

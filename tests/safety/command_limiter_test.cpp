@@ -94,8 +94,10 @@ TEST(CommandLimiter, HoldsTranslationAtTheWorkspaceBoxUntilReconnection) {
   CommandLimiter limiter(l, 0.15);
   EXPECT_FLOAT_EQ(limiter.motion(step(8, 0, 0)).ddx_mm, 8);
   const protocol::CommandFrame held = limiter.motion(step(8, 0, 0, 1, 0));  // x = 16: outside
-  EXPECT_EQ(held.ddx_mm, 0.0f);
+  EXPECT_NEAR(held.ddx_mm, 2.0f, 1e-6f) << "shortened to the face at x = 10";
   EXPECT_FLOAT_EQ(held.dtheta_x_deg, 1) << "the rotation still goes through";
+  EXPECT_TRUE(limiter.last_report().workspace_held);
+  EXPECT_EQ(limiter.motion(step(8, 0, 0)).ddx_mm, 0.0f) << "held at the face";
   EXPECT_TRUE(limiter.last_report().workspace_held);
   limiter.robot_connected();  // the robot starts again from where it stands
   EXPECT_FLOAT_EQ(limiter.motion(step(8, 0, 0)).ddx_mm, 8);

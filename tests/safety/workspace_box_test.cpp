@@ -23,19 +23,38 @@ protocol::CommandFrame frame_step(float dx, float dy, float dz, float rx = 0, fl
   return f;
 }
 
-TEST(WorkspaceBox, HoldsTranslationAtTheBoxAndLetsTheOperatorBackIn) {
+TEST(WorkspaceBox, StopsAtTheFaceAndLetsTheOperatorBackIn) {
   WorkspaceBox box(box_10mm());
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 3; ++i) {
     auto f = frame_step(3, 0, 0);
-    EXPECT_EQ(box.admit(f), i < 3) << i;  // 3, 6, 9 inside; 12 would be outside
+    EXPECT_TRUE(box.admit(f)) << i;  // 3, 6, 9 inside
   }
-  EXPECT_NEAR(box.pose().translation().x(), 9.0, 1e-9);
+  auto to_face = frame_step(3, 0, 0);  // 12 would be outside: shortened to the face at 10
+  EXPECT_FALSE(box.admit(to_face));
+  EXPECT_NEAR(to_face.ddx_mm, 1.0f, 1e-6f) << "the step's translation shortened before encoding";
+  EXPECT_NEAR(box.pose().translation().x(), 10.0, 1e-6);
   auto out = frame_step(3, 0, 0);
   EXPECT_FALSE(box.admit(out));
-  EXPECT_EQ(out.ddx_mm, 0.0f) << "translation zeroed before encoding";
+  EXPECT_EQ(out.ddx_mm, 0.0f) << "translation zeroed at the face";
   auto back = frame_step(-3, 0, 0);
   EXPECT_TRUE(box.admit(back));
-  EXPECT_NEAR(box.pose().translation().x(), 6.0, 1e-9);
+  EXPECT_NEAR(box.pose().translation().x(), 7.0, 1e-6);
+}
+
+TEST(WorkspaceBox, ADiagonalStepStopsWhereItMeetsTheFirstFace) {
+  WorkspaceBox box(box_10mm());
+  // From (8, 0, 0) a step of (4, 4, 0) leaves through x = 10 halfway: (10, 2, 0), the rotation
+  // whole.
+  auto start = frame_step(8, 0, 0);
+  ASSERT_TRUE(box.admit(start));
+  auto f = frame_step(4, 4, 0, 2.0f, 0);
+  EXPECT_FALSE(box.admit(f));
+  EXPECT_NEAR(f.ddx_mm, 2.0f, 1e-6f);
+  EXPECT_NEAR(f.ddy_mm, 2.0f, 1e-6f);
+  EXPECT_EQ(f.dtheta_x_deg, 2.0f);
+  EXPECT_NEAR(box.pose().translation().x(), 10.0, 1e-6);
+  EXPECT_NEAR(box.pose().translation().y(), 2.0, 1e-6);
+  EXPECT_LT(box.outside_by(box.pose().translation()), 1e-6);
 }
 
 TEST(WorkspaceBox, AccumulatesInTheRotatedToolFrame) {

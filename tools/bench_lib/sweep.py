@@ -35,7 +35,8 @@ def kept_through(rows):
 
 
 CRITERION = ("summary.json contact_fraction == 1 and within_range_fraction == 1 (over every "
-             "physics step), and completed (the plate reached the far end of the object)")
+             "physics step), completed (the plate reached the far end of the object), and no "
+             "fault latched")
 
 
 def speeds(quick):
@@ -102,6 +103,8 @@ def _one_speed(log, repo, build_dir, workdir, preset, speed, scenario, sets=()):
         result = "lost"
     elif not summary.get("completed"):
         result = "not traversed"
+    elif summary.get("faults", 0) != 0:
+        result = "faulted"
     else:
         result = "kept"
     row.update(result=result, wall_s=round(wall_s, 2),

@@ -69,6 +69,11 @@ def runner(root, **kwargs):
             super().addError(test, err)
             self._context()
 
+        def addSubTest(self, test, subtest, err):
+            super().addSubTest(test, subtest, err)
+            if err is not None:
+                self._context()
+
     return unittest.TextTestRunner(resultclass=Result, **kwargs)
 
 

@@ -178,6 +178,19 @@ def write_run_config(daemon_bin, sources, out, overlay_text):
     return args
 
 
+def with_values(scenario_path, values, directory):
+    """A copy of the scenario at `scenario_path` with the scalar keys in `values` replaced (a
+    dotted key each: {"seed": 3, "speed_mm_s": 150}), written as DIRECTORY/scenario.yaml; its
+    path. The cell's move-time variation follows `seed`: the same traverse over other seeds."""
+    with open(scenario_path, encoding="utf-8") as f:
+        text = yaml_text.override(f.read(), values, scenario_path)
+    os.makedirs(directory, exist_ok=True)
+    path = os.path.join(directory, "scenario.yaml")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    return path
+
+
 def command(scenario_path, out, build=None, clock=None, robot_program=None):
     """The tools/run-scenario command line for a run (for a caller that runs it as a program),
     on the caller's own interpreter: the script's `#!/usr/bin/env python3` would take whichever

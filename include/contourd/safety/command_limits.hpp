@@ -13,10 +13,12 @@ struct CommandLimits {
   double max_step_mm = 20.0;         ///< per-cycle translation |(ddx, ddy, ddz)|
   double max_rotation_step_deg = 3;  ///< per-cycle |dtheta_x|, |dtheta_y|
   /// Workspace box for the accumulated motion from where the robot stood at connection, in the
-  /// tool frame of that pose, mm: [min, max] per axis.
-  std::array<double, 2> workspace_x_mm{-1000.0, 1000.0};
-  std::array<double, 2> workspace_y_mm{-1000.0, 1000.0};
-  std::array<double, 2> workspace_z_mm{-300.0, 300.0};
+  /// tool frame of that pose, mm: [min, max] per axis. The default lies inside the RAPID modules'
+  /// own bound (MAX_OFFSET_MM, 500 mm on each base axis) whatever the start orientation: its
+  /// farthest corner plus the modules' dz range (12 mm) is within 500 mm of the start.
+  std::array<double, 2> workspace_x_mm{-460.0, 460.0};
+  std::array<double, 2> workspace_y_mm{-125.0, 125.0};
+  std::array<double, 2> workspace_z_mm{-100.0, 100.0};
 
   bool operator==(const CommandLimits&) const = default;
 };
