@@ -286,6 +286,16 @@ safety:
   workspace_x_mm: [-460.0, 460.0]    # default: [-460, 460]
   workspace_y_mm: [-125.0, 125.0]    # default: [-125, 125]
   workspace_z_mm: [-100.0, 100.0]    # default: [-100, 100]
+  elapsed_clock: pc_and_robot  # EGM: the clocks the step limits and the speed caps hold in. A
+                             # step is in proportion to the time since the last one, so that
+                             # extra, duplicated or replayed EgmRobot datagrams cannot move the
+                             # reference faster (the socket module runs each step over its move
+                             # time: there the robot's speed is bounded per second by itself).
+                             # pc_and_robot: the PC's monotonic clock and the robot's own (the
+                             # EgmRobot header's tm), whichever allows less; robot: the robot's
+                             # alone, only for a simulated robot that runs faster than the wall
+                             # clock (tools/run-scenario in lockstep; needs sync.source: robot).
+                             # default: pc_and_robot
 
 realtime:
   sched_fifo: true           # Run the cycle thread SCHED_FIFO; true | false. default: true

@@ -49,6 +49,10 @@ constexpr std::array<Choice<SyncSource>, 3> sync_choices{{
     {"robot", SyncSource::robot},
     {"timer", SyncSource::timer},
 }};
+constexpr std::array<Choice<safety::ElapsedClock>, 2> elapsed_clock_choices{{
+    {"pc_and_robot", safety::ElapsedClock::pc_and_robot},
+    {"robot", safety::ElapsedClock::robot},
+}};
 constexpr std::array<Choice<io::IioFileAccess>, 3> file_access_choices{{
     {"auto", io::IioFileAccess::automatic},
     {"pread", io::IioFileAccess::pread},
@@ -527,7 +531,7 @@ void read_box(MapReader& m, std::string_view key, std::array<double, 2>& out) {
   }
 }
 
-void read_safety(MapReader& top, safety::CommandLimits& s) {
+Field read_safety(MapReader& top, safety::CommandLimits& s) {
   MapReader m = top.child("safety", Need::optional);
   m.number("max_step_mm", s.max_step_mm, Need::optional, above_up_to(0.0, 100.0, "mm"));
   m.number("max_rotation_step_deg", s.max_rotation_step_deg, Need::optional,
@@ -535,7 +539,10 @@ void read_safety(MapReader& top, safety::CommandLimits& s) {
   read_box(m, "workspace_x_mm", s.workspace_x_mm);
   read_box(m, "workspace_y_mm", s.workspace_y_mm);
   read_box(m, "workspace_z_mm", s.workspace_z_mm);
+  const Field clock =
+      m.choice("elapsed_clock", s.elapsed_clock, Need::optional, elapsed_clock_choices);
   m.finish();
+  return clock;
 }
 
 void read_realtime(MapReader& top, RealtimeConfig& r) {
@@ -594,7 +601,7 @@ void read_config(MapReader& top, Config& out) {
   read_sync(top, period, out.sync);
   read_telemetry(top, out.telemetry);
   read_hmi(top, out.hmi);
-  read_safety(top, out.safety);
+  const Field elapsed_clock = read_safety(top, out.safety);
   read_realtime(top, out.realtime);
   read_service(top, out.service);
   const Reference amplitude = read_test_signal(top, out.test_signal);
@@ -607,6 +614,14 @@ void read_config(MapReader& top, Config& out) {
     diag.add(prediction_enabled.mark, prediction_enabled.path,
              "true needs robot.interface: socket (the predictor follows the RAPID module's "
              "commanded targets; with egm set it to false)");
+  }
+  // Without the robot's syncs the cycle has no robot clock to measure the elapsed time by.
+  if (elapsed_clock.valid && out.safety.elapsed_clock == safety::ElapsedClock::robot &&
+      out.sync.source != SyncSource::robot) {
+    diag.add(
+        elapsed_clock.mark, elapsed_clock.path,
+        "robot needs sync.source: robot (the robot's clock comes with its syncs); with another "
+        "sync source use pc_and_robot");
   }
   check_setpoint(diag, setpoints.dz, ranges.dz, "mm");
   check_setpoint(diag, setpoints.theta_x, ranges.theta, "deg");

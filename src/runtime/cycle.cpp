@@ -27,6 +27,9 @@ Cycle::Cycle(const config::Config& cfg, CycleDevices devices, TelemetryChannel& 
       machine_(dry_run),
       faults_(cfg, devices.link),
       limiter_(cfg.safety, cfg.cycle.period_s),
+      step_time_(cfg.cycle.period_s, cfg.safety.elapsed_clock,
+                 cfg.sync.source == config::SyncSource::robot),
+      streams_references_(cfg.robot.interface == config::RobotInterface::egm),
       run_clock_(cfg.sync.source == config::SyncSource::robot),
       test_signal_(cfg.test_signal),
       link_report_(telemetry),
@@ -101,6 +104,7 @@ void Cycle::observe_robot(Trace& t) {
 void Cycle::robot_connected() {
   faults_.robot_connected(util::monotonic_now_ns());
   limiter_.robot_connected();
+  step_time_.restart();
   prediction_->restart();
 }
 
@@ -196,7 +200,18 @@ void Cycle::limit(Trace& t) {
   if (t.decision.send_stop) {
     t.frame = limiter_.stop(t.output.dz_mm);
   } else if (motion) {
-    t.frame = limiter_.motion(t.output);
+    // EGM: the step in proportion to the time since the last one (an early sync moves the
+    // streamed reference less). The socket module executes each step over its own move time.
+    t.step_fraction = streams_references_ ? step_time_.motion_fraction(
+                                                t.t_sync, dev_.link.latest_status().frame.clock_ms)
+                                          : 1.0;
+    control::ControlOutput step = t.output;
+    step.ddx_mm *= t.step_fraction;
+    step.ddy_mm *= t.step_fraction;
+    step.ddz_mm *= t.step_fraction;
+    step.dtheta_x_deg *= t.step_fraction;
+    step.dtheta_y_deg *= t.step_fraction;
+    t.frame = limiter_.motion(step);
   } else {
     t.frame = limiter_.hold(t.output.dz_mm);
   }
@@ -248,7 +263,12 @@ void Cycle::record(const Trace& t) {
   rec.setpoint_theta_x_deg = t.setpoints.theta_x_deg;
   rec.setpoint_theta_y_deg = t.setpoints.theta_y_deg;
   rec.s = t.output.s;
-  rec.speed_mm_s = motion ? t.output.speed_mm_s : 0.0;
+  // The tangential speed commanded over time: this frame's share of the step over the time the
+  // clocks say has passed (a late sync's whole step over its longer interval).
+  const double step_s = t.step_fraction * static_cast<double>(period_ns_) * 1e-9;
+  const double elapsed_s = streams_references_ ? step_time_.last_elapsed_s() : step_s;
+  rec.speed_mm_s =
+      motion && step_s > 0.0 ? t.output.speed_mm_s * step_s / std::max(elapsed_s, step_s) : 0.0;
   rec.motion = motion;
   rec.robot_seq = ls.last_status_seq;
   rec.robot_flags = dev_.link.latest_status().frame.flags;

@@ -1,3 +1,3 @@
-add_library(contourd_safety STATIC command_limiter.cpp workspace_box.cpp)
+add_library(contourd_safety STATIC command_limiter.cpp step_time.cpp workspace_box.cpp)
 contourd_room_headers(contourd_safety safety)
 target_link_libraries(contourd_safety PUBLIC contourd_control contourd_protocol Eigen3::Eigen)

@@ -370,6 +370,17 @@ TEST(ConfigLoaderErrors, CrossFieldPrediction) {
             "predictor follows the RAPID module's commanded targets; with egm set it to false)");
 }
 
+TEST(ConfigLoaderErrors, TheRobotsClockAloneNeedsTheRobotsSyncs) {
+  // minimal_yaml's sync is the PC's timer: no robot clock comes with it.
+  const std::string e = errors_of(minimal_plus("safety:\n  elapsed_clock: robot\n"));
+  EXPECT_EQ(e,
+            "t.yaml:20:18: safety.elapsed_clock: robot needs sync.source: robot (the robot's "
+            "clock comes with its syncs); with another sync source use pc_and_robot");
+  EXPECT_NE(errors_of(minimal_plus("safety:\n  elapsed_clock: wall\n"))
+                .find("allowed: pc_and_robot, robot"),
+            std::string::npos);
+}
+
 TEST(ConfigLoaderErrors, PredictionLagSourceIsOneOfTwo) {
   const std::string bad = minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
                                        "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"

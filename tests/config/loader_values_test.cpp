@@ -115,8 +115,8 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  // 13 sections, 2 subsections (control.prediction, robot.egm) and 131 keys
-  EXPECT_EQ(all.size(), 146u);
+  // 13 sections, 2 subsections (control.prediction, robot.egm) and 132 keys
+  EXPECT_EQ(all.size(), 147u);
 }
 
 TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
@@ -274,6 +274,7 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_EQ(c.safety.workspace_x_mm, (std::array<double, 2>{-500.0, 400.0}));
   EXPECT_EQ(c.safety.workspace_y_mm, (std::array<double, 2>{-300.0, 200.0}));
   EXPECT_EQ(c.safety.workspace_z_mm, (std::array<double, 2>{-100.0, 50.0}));
+  EXPECT_EQ(c.safety.elapsed_clock, safety::ElapsedClock::robot);
 
   EXPECT_FALSE(c.realtime.sched_fifo);
   EXPECT_EQ(c.realtime.priority, 60);
@@ -364,6 +365,7 @@ TEST(ConfigLoaderValues, MinimalFileTakesTheDefaults) {
   EXPECT_EQ(c.safety.workspace_x_mm, (std::array<double, 2>{-460.0, 460.0}));
   EXPECT_EQ(c.safety.workspace_y_mm, (std::array<double, 2>{-125.0, 125.0}));
   EXPECT_EQ(c.safety.workspace_z_mm, (std::array<double, 2>{-100.0, 100.0}));
+  EXPECT_EQ(c.safety.elapsed_clock, safety::ElapsedClock::pc_and_robot);
   EXPECT_TRUE(c.realtime.sched_fifo);
   EXPECT_EQ(c.realtime.priority, 80);
   EXPECT_TRUE(c.realtime.lock_memory);

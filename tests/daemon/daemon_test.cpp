@@ -493,6 +493,50 @@ TEST_F(DaemonTest, EgmRobotClockedHolds4msFor2000Cycles) {
   std::printf("4 ms EGM run: %zu cycles, %zu overruns\n", rows.size(), overruns);
 }
 
+TEST_F(DaemonTest, DuplicatedEgmRobotDatagramsDoNotSpeedTheReferenceUp) {
+  // Every EgmRobot twice, byte for byte, 10 ms apart, streamed without waiting for answers (as a
+  // controller does): 100 syncs a second for a 20 ms cycle. Programmed motion at 60 mm/s: the
+  // reference the daemon streams must move 60 mm per second of time, not per 50 syncs.
+  fakes::FakeEgmRobot egm;
+  const std::uint16_t port = free_udp_port();
+  write_config({{"cycle.period_s", "0.02"},
+                {"cycle.sync_delay_s", "0.0005"},
+                {"sync.source", "robot"},
+                {"sync.timeout_s", "0.5"},
+                {"robot.egm", "  interface: egm\n  egm: {port: " + std::to_string(port) +
+                                  ", timeout_s: 0.5}\n"}});
+  egm.set_target_port(port);
+  egm.follow(true);
+  egm.repeat_each(2);
+  auto daemon = start({}, false);
+  egm.stream_every(10ms);
+  ASSERT_TRUE(egm.wait_for_replies(400, 30s)) << daemon->stderr_text();
+  egm.stop_streaming();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(5s), 0) << daemon->stderr_text();
+  // The speed of the streamed planned pose from 0.5 s to 1.75 s after the first answer: the
+  // start behind, the workspace box (y +-125 mm at 30 deg) not reached yet even at twice the
+  // speed.
+  const auto replies = egm.replies();
+  ASSERT_GE(replies.size(), 400u);
+  const util::Nanos t0 = replies.front().t_ns;
+  std::size_t first = 0, last = 0;
+  for (std::size_t i = 0; i < replies.size(); ++i) {
+    if (replies[i].t_ns - t0 < 500'000'000) first = i + 1;
+    if (replies[i].t_ns - t0 <= 1'750'000'000) last = i;
+  }
+  ASSERT_LT(first, last);
+  const auto& a = replies[first].message.planned().cartesian().pos();
+  const auto& b = replies[last].message.planned().cartesian().pos();
+  const double seconds = static_cast<double>(replies[last].t_ns - replies[first].t_ns) * 1e-9;
+  ASSERT_GT(seconds, 1.0);
+  const double speed_mm_s = std::hypot(b.x() - a.x(), b.y() - a.y(), b.z() - a.z()) / seconds;
+  std::printf("reference speed with every EgmRobot twice: %.1f mm/s over %.2f s (%zu answers)\n",
+              speed_mm_s, seconds, last - first);
+  EXPECT_LE(speed_mm_s, 60.0 * 1.1) << "the programmed speed holds per second, not per sync";
+  EXPECT_GE(speed_mm_s, 60.0 * 0.5) << "and the reference did move" << daemon->stderr_text();
+}
+
 TEST_F(DaemonTest, TestSignalRunsOnTheRobotsClock) {
   // 0.1 Hz: 5 s high, 5 s low, in robot time; the robot's clock advances 1 s per status frame
   // while the test runs the cycles as fast as it can. Starts near the clock's wrap on purpose.

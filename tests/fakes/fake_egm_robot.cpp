@@ -87,11 +87,22 @@ void FakeEgmRobot::follow(bool on) {
   follow_ = on;
 }
 
+void FakeEgmRobot::repeat_each(int copies) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  copies_ = std::max(copies, 1);
+}
+
 void FakeEgmRobot::send_locked() {
-  template_.mutable_header()->set_seqno(next_seqno_++);
-  template_.mutable_header()->set_tm(
-      static_cast<std::uint32_t>((util::monotonic_now_ns() - start_ns_) / 1'000'000));
-  const std::string bytes = template_.SerializeAsString();
+  if (copies_left_ > 0) {
+    --copies_left_;
+  } else {
+    template_.mutable_header()->set_seqno(next_seqno_++);
+    template_.mutable_header()->set_tm(
+        static_cast<std::uint32_t>((util::monotonic_now_ns() - start_ns_) / 1'000'000));
+    last_bytes_ = template_.SerializeAsString();
+    copies_left_ = copies_ - 1;
+  }
+  const std::string& bytes = last_bytes_;
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_port = htons(target_port_);

@@ -119,7 +119,9 @@ def run_overlay(scenario, port, sysfs_root, csv_path, clock=None, egm_port=None,
     the daemon's wall-clock supervision is widened in lockstep to the cell's own
     lockstep.wall_timeout_s (the robot's time stands still while the PC is late, so a late PC
     is the host's load, not a silent robot): sync.timeout_s, robot.egm.timeout_s, and no
-    overrun streak fault. In real time the cycle runs SCHED_FIFO, as on a cell PC (when
+    overrun streak fault; and the steps are timed by the robot's clock alone
+    (safety.elapsed_clock: robot), since the PC's runs faster than the simulated robot's. In real
+    time the cycle runs SCHED_FIFO, as on a cell PC (when
     permitted). hmi: (listen, token_file) for the operator's page, else it stays off. extra:
     more dotted keys the caller sets (they win)."""
     op = scenario["operator"]
@@ -147,6 +149,7 @@ def run_overlay(scenario, port, sysfs_root, csv_path, clock=None, egm_port=None,
         values["sync.timeout_s"] = wall_timeout_s
         values["robot.egm.timeout_s"] = wall_timeout_s
         values["cycle.overrun_fault_streak"] = 100000
+        values["safety.elapsed_clock"] = "robot"
     elif clock == "realtime":
         values["realtime.sched_fifo"] = "true"
         values["realtime.lock_memory"] = "true"

@@ -41,6 +41,7 @@
 #include "contourd/runtime/telemetry.hpp"
 #include "contourd/runtime/test_signal.hpp"
 #include "contourd/safety/command_limiter.hpp"
+#include "contourd/safety/step_time.hpp"
 #include "contourd/util/latest_value.hpp"
 
 namespace contourd::runtime {
@@ -122,6 +123,7 @@ class Cycle {
     control::ControlOutput output;
     prediction::ToolPrediction prediction;
     protocol::CommandFrame frame{};
+    double step_fraction = 0.0;  ///< of the period's step the elapsed time allowed (StepTime)
     bool workspace_held = false;
     io::SendStatus sent = io::SendStatus::not_connected;
     bool overrun = false;
@@ -152,6 +154,8 @@ class Cycle {
   StateMachine machine_;
   FaultMonitor faults_;
   safety::CommandLimiter limiter_;
+  safety::StepTime step_time_;
+  bool streams_references_;  ///< EGM: the robot follows the reference's time, not a move time
   RunClock run_clock_;
   TestSignal test_signal_;
   LinkReport link_report_;

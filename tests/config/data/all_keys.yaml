@@ -134,6 +134,7 @@ safety:
   workspace_x_mm: [-500, 400]
   workspace_y_mm: [-300, 200]
   workspace_z_mm: [-100, 50]
+  elapsed_clock: robot
 realtime:
   sched_fifo: false
   priority: 60
