@@ -130,7 +130,12 @@ struct EgmRobotLink::Impl {
   EgmPose measured_pose{};
   Nanos last_message_ns = 0;
   std::uint64_t frames_at_last_wait = 0;
-  char error[256] = "";
+  // Why the session ended (or could not go on): kept until a new session starts, so that what
+  // comes after (a stranger's datagrams during the silence) cannot hide it.
+  char cause[256] = "";
+  // The last datagram ignored (a stranger, garbage): what last_error() says while no cause is
+  // pending.
+  char note[256] = "";
   std::array<std::byte, receive_buffer_bytes> buffer{};
 
   Impl(const EgmLinkOptions& o, const EgmTargetModel& m) : options(o), model(m) {}
@@ -141,7 +146,14 @@ struct EgmRobotLink::Impl {
   void set_error(const char* format, ...) __attribute__((format(printf, 2, 3))) {
     va_list args;
     va_start(args, format);
-    std::vsnprintf(error, sizeof error, format, args);
+    std::vsnprintf(cause, sizeof cause, format, args);
+    va_end(args);
+  }
+
+  void set_note(const char* format, ...) __attribute__((format(printf, 2, 3))) {
+    va_list args;
+    va_start(args, format);
+    std::vsnprintf(note, sizeof note, format, args);
     va_end(args);
   }
 
@@ -183,7 +195,7 @@ struct EgmRobotLink::Impl {
     if (!same_address(from, robot)) {
       ++stats.foreign_datagrams;
       format_endpoint(from, sender, sizeof sender);
-      set_error("EGM: datagram from %s ignored: not robot.host '%s'", sender, options.host.c_str());
+      set_note("EGM: datagram from %s ignored: not robot.host '%s'", sender, options.host.c_str());
       return;
     }
     const egm::RobotDecode d = egm::decode_robot(datagram);
@@ -200,8 +212,8 @@ struct EgmRobotLink::Impl {
     if (wrong != nullptr) {
       ++stats.bad_datagrams;
       format_endpoint(from, sender, sizeof sender);
-      set_error("EGM: datagram of %zu bytes from %s is no EgmRobot: %s%s%s", datagram.size(),
-                sender, wrong, d.field[0] != '\0' ? ", field " : "", d.field);
+      set_note("EGM: datagram of %zu bytes from %s is no EgmRobot: %s%s%s", datagram.size(), sender,
+               wrong, d.field[0] != '\0' ? ", field " : "", d.field);
       return;
     }
     accept(*d.message, from, from_len, t_ns, kernel_stamped);
@@ -220,7 +232,8 @@ struct EgmRobotLink::Impl {
                                  : EgmPose{*m.feedback->pos, *m.feedback->orient};
       sensor_seqno = 0;
       stats.last_sent_seq = 0;
-      error[0] = '\0';
+      cause[0] = '\0';
+      note[0] = '\0';
     } else {
       const std::uint32_t step = seqno - last_seqno;  // modulo 2^32
       if (step == 0) {
@@ -388,7 +401,9 @@ SendStatus EgmRobotLink::send(protocol::CommandFrame frame) {
 LinkState EgmRobotLink::state() const { return impl_->link_state; }
 const StatusEvent& EgmRobotLink::latest_status() const { return impl_->latest; }
 const LinkStats& EgmRobotLink::stats() const { return impl_->stats; }
-const char* EgmRobotLink::last_error() const { return impl_->error; }
+const char* EgmRobotLink::last_error() const {
+  return impl_->cause[0] != '\0' ? impl_->cause : impl_->note;
+}
 RobotCondition EgmRobotLink::condition() const { return impl_->robot_condition; }
 const EgmPose& EgmRobotLink::planned() const { return impl_->planned_pose; }
 std::uint16_t EgmRobotLink::local_port() const { return impl_->local_port; }

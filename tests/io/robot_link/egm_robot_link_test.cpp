@@ -299,6 +299,34 @@ TEST(EgmRobotLink, SilenceEndsTheSessionAndTheNextMessageStartsANewOne) {
   EXPECT_NEAR(reply.planned().cartesian().pos().x(), 799.0, 1e-5);
 }
 
+TEST(EgmRobotLink, SilenceDuringAFloodOfStrangersIsNamedAsTheCause) {
+  // The robot falls silent while another address keeps sending: the session ends on the
+  // timeout, and that is what last_error() says, not the last stranger's datagram.
+  EgmLinkOptions o = loopback_options();
+  o.timeout_s = 0.2;
+  Rig r(o);
+  fakes::FakeEgmRobot stranger("127.0.0.2");
+  stranger.set_target_port(r.link->local_port());
+  ASSERT_TRUE(r.deliver());
+  stranger.stream_every(2ms);
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->state() == LinkState::disconnected; }));
+  // More strangers' datagrams after the end: the cause stays.
+  const std::uint64_t foreign = r.link->stats().foreign_datagrams;
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->stats().foreign_datagrams > foreign; }));
+  stranger.stop_streaming();
+  EXPECT_NE(std::string(r.link->last_error()).find("no EgmRobot from the robot"), std::string::npos)
+      << r.link->last_error();
+  // A new session clears it; a stranger's datagram is then what there is to say.
+  ASSERT_TRUE(r.deliver());
+  EXPECT_EQ(r.link->state(), LinkState::connected);
+  EXPECT_STREQ(r.link->last_error(), "");
+  const std::uint64_t before = r.link->stats().foreign_datagrams;
+  stranger.send_now();
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->stats().foreign_datagrams > before; }));
+  EXPECT_NE(std::string(r.link->last_error()).find("127.0.0.2"), std::string::npos)
+      << r.link->last_error();
+}
+
 TEST(EgmRobotLink, EachMessageIsTheRobotSync) {
   Rig r;
   RobotSync sync(*r.link);
