@@ -43,6 +43,17 @@ bool same_address(const sockaddr_storage& a, const sockaddr_storage& b) {
   return false;
 }
 
+double distance_mm(const protocol::egm::Cartesian& a, const protocol::egm::Cartesian& b) {
+  const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+std::uint16_t port_of(const sockaddr_storage& a) {
+  if (a.ss_family == AF_INET) return ntohs(reinterpret_cast<const sockaddr_in&>(a).sin_port);
+  if (a.ss_family == AF_INET6) return ntohs(reinterpret_cast<const sockaddr_in6&>(a).sin6_port);
+  return 0;
+}
+
 /// "address:port" into `out` (no heap).
 void format_endpoint(const sockaddr_storage& a, char* out, std::size_t size) {
   char host[INET6_ADDRSTRLEN] = "?";
@@ -122,9 +133,16 @@ struct EgmRobotLink::Impl {
   StatusEvent latest{};
   egm::RobotMessage message{};
   RobotCondition robot_condition = RobotCondition::ok;
-  sockaddr_storage reply_to{};  // where the newest EgmRobot came from
+  sockaddr_storage reply_to{};  // where the session's first EgmRobot came from: its only peer
   socklen_t reply_len = 0;
   std::uint32_t last_seqno = 0;
+  // The first EgmRobot of a would-be session, waiting for the next one from the same address
+  // and port to confirm where the robot stands.
+  bool have_candidate = false;
+  sockaddr_storage candidate_from{};
+  std::uint32_t candidate_seqno = 0;
+  protocol::egm::Cartesian candidate_pos{};
+  Nanos candidate_ns = 0;
   std::uint32_t sensor_seqno = 0;
   EgmPose planned_pose{};
   EgmPose measured_pose{};
@@ -198,6 +216,16 @@ struct EgmRobotLink::Impl {
       set_note("EGM: datagram from %s ignored: not robot.host '%s'", sender, options.host.c_str());
       return;
     }
+    // A session has one peer, the address and port its first EgmRobot came from: another port
+    // of the robot's address is not the robot until the session has ended.
+    if (link_state == LinkState::connected && port_of(from) != port_of(reply_to)) {
+      ++stats.foreign_datagrams;
+      char peer[INET6_ADDRSTRLEN + 16];
+      format_endpoint(from, sender, sizeof sender);
+      format_endpoint(reply_to, peer, sizeof peer);
+      set_note("EGM: datagram from %s ignored: the session's robot is %s", sender, peer);
+      return;
+    }
     const egm::RobotDecode d = egm::decode_robot(datagram);
     const char* wrong = nullptr;
     if (!d.message) {
@@ -224,24 +252,60 @@ struct EgmRobotLink::Impl {
     const std::uint32_t seqno = *m.header->seqno;
     bool gap_beyond_limit = false;
     if (link_state != LinkState::connected) {
+      // The session starts from the robot's own state, where it stands (feedBack), and only
+      // when EGM's planned pose agrees with it: a datagram whose planned pose is far from its
+      // measured one is no robot at rest, and no start.
+      const EgmPose feedback{*m.feedback->pos, *m.feedback->orient};
+      if (m.planned && m.planned->pos) {
+        const double apart_mm = distance_mm(m.planned->pos.value(), feedback.pos);
+        if (apart_mm > options.max_tracking_error_mm) {
+          ++stats.refused_starts;
+          have_candidate = false;
+          set_error(
+              "EGM: session not started: the planned pose is %.1f mm from the measured one "
+              "(robot.egm.max_tracking_error_mm %.1f)",
+              apart_mm, options.max_tracking_error_mm);
+          return;
+        }
+      }
+      // One datagram is no robot: a second from the same address and port, newer, within the
+      // session timeout and standing where the first said, confirms it (a single injected
+      // EgmRobot, or one from a stranger between the robot's, starts nothing).
+      const std::uint32_t step = seqno - candidate_seqno;  // modulo 2^32
+      const bool confirms =
+          have_candidate && same_address(from, candidate_from) &&
+          port_of(from) == port_of(candidate_from) && step != 0 && step < 0x80000000u &&
+          t_ns - candidate_ns <= timeout_ns &&
+          distance_mm(feedback.pos, candidate_pos) <= options.max_tracking_error_mm;
+      if (!confirms) {
+        ++stats.unconfirmed_starts;
+        have_candidate = true;
+        candidate_from = from;
+        candidate_seqno = seqno;
+        candidate_pos = feedback.pos;
+        candidate_ns = t_ns;
+        return;
+      }
+      have_candidate = false;
       link_state = LinkState::connected;
       ++stats.connects;
-      // The session starts from the robot's own reference: where EGM holds it now.
-      const bool has_planned = m.planned && m.planned->pos && m.planned->orient;
-      planned_pose = has_planned ? EgmPose{*m.planned->pos, *m.planned->orient}
-                                 : EgmPose{*m.feedback->pos, *m.feedback->orient};
+      planned_pose = feedback;
+      reply_to = from;
+      reply_len = from_len;
       sensor_seqno = 0;
       stats.last_sent_seq = 0;
       cause[0] = '\0';
       note[0] = '\0';
     } else {
       const std::uint32_t step = seqno - last_seqno;  // modulo 2^32
-      if (step == 0) {
+      if (step == 0 || step > 0x80000000u) {
+        // The same seqno again (a duplicate) or an older one (reordered, replayed): not news
+        // from the robot, and no sync.
         ++stats.seq_echoes;
-      } else if (step > 0x80000000u) {
-        ++stats.seq_echoes;  // older than the newest: a reordered datagram, not newer news
+        set_note("EGM: EgmRobot seqno %u ignored: the newest was %u", seqno, last_seqno);
         return;
-      } else if (step > 1) {
+      }
+      if (step > 1) {
         ++stats.seq_gaps;
         stats.messages_lost += step - 1;
         gap_beyond_limit = step > options.max_seqno_gap;
@@ -250,8 +314,6 @@ struct EgmRobotLink::Impl {
     last_seqno = seqno;
     measured_pose = EgmPose{*m.feedback->pos, *m.feedback->orient};
     message = m;
-    reply_to = from;
-    reply_len = from_len;
     last_message_ns = t_ns;
     ++stats.status_frames;
     if (kernel_stamped) ++stats.kernel_stamped_frames;
@@ -370,8 +432,10 @@ bool EgmRobotLink::wait_status(Nanos deadline_ns) {
 SendStatus EgmRobotLink::send(protocol::CommandFrame frame) {
   Impl& s = *impl_;
   if (s.link_state != LinkState::connected) return SendStatus::not_connected;
-  if (frame.flags & protocol::flag_stop) {
-    s.planned_pose = s.measured_pose;  // stop where the robot is, not where it was told to go
+  if ((frame.flags & protocol::flag_stop) || s.robot_condition == RobotCondition::tracking_lost) {
+    // Stop where the robot is, not where it was told to go; and whatever the daemon's state, a
+    // reference the robot is far from is not streamed on (EGM would drive it there).
+    s.planned_pose = s.measured_pose;
   } else if (frame.flags & protocol::flag_motion) {
     s.planned_pose = s.model.step(s.planned_pose, frame);
   }

@@ -493,48 +493,147 @@ TEST_F(DaemonTest, EgmRobotClockedHolds4msFor2000Cycles) {
   std::printf("4 ms EGM run: %zu cycles, %zu overruns\n", rows.size(), overruns);
 }
 
-TEST_F(DaemonTest, DuplicatedEgmRobotDatagramsDoNotSpeedTheReferenceUp) {
-  // Every EgmRobot twice, byte for byte, 10 ms apart, streamed without waiting for answers (as a
-  // controller does): 100 syncs a second for a 20 ms cycle. Programmed motion at 60 mm/s: the
-  // reference the daemon streams must move 60 mm per second of time, not per 50 syncs.
-  fakes::FakeEgmRobot egm;
-  const std::uint16_t port = free_udp_port();
-  write_config({{"cycle.period_s", "0.02"},
-                {"cycle.sync_delay_s", "0.0005"},
-                {"sync.source", "robot"},
-                {"sync.timeout_s", "0.5"},
-                {"robot.egm", "  interface: egm\n  egm: {port: " + std::to_string(port) +
-                                  ", timeout_s: 0.5}\n"}});
-  egm.set_target_port(port);
-  egm.follow(true);
-  egm.repeat_each(2);
-  auto daemon = start({}, false);
-  egm.stream_every(10ms);
-  ASSERT_TRUE(egm.wait_for_replies(400, 30s)) << daemon->stderr_text();
-  egm.stop_streaming();
-  daemon->signal(SIGTERM);
-  ASSERT_EQ(daemon->wait(5s), 0) << daemon->stderr_text();
-  // The speed of the streamed planned pose from 0.5 s to 1.75 s after the first answer: the
-  // start behind, the workspace box (y +-125 mm at 30 deg) not reached yet even at twice the
-  // speed.
-  const auto replies = egm.replies();
-  ASSERT_GE(replies.size(), 400u);
+// The daemon with EGM at 20 ms, robot.egm.timeout_s 0.5: the configuration of the attacks below.
+std::map<std::string, std::string> egm_at_20ms(std::uint16_t port) {
+  return {{"cycle.period_s", "0.02"},
+          {"cycle.sync_delay_s", "0.0005"},
+          {"sync.source", "robot"},
+          {"sync.timeout_s", "0.5"},
+          {"robot.egm",
+           "  interface: egm\n  egm: {port: " + std::to_string(port) + ", timeout_s: 0.5}\n"}};
+}
+
+// The speed of the planned pose the daemon streamed, from 0.5 s to 1.75 s after its first
+// answer: the start behind, the workspace box (y +-125 mm at 30 deg) not reached yet even at
+// twice the speed.
+double streamed_speed_mm_s(const std::vector<fakes::ReceivedSensor>& replies) {
   const util::Nanos t0 = replies.front().t_ns;
   std::size_t first = 0, last = 0;
   for (std::size_t i = 0; i < replies.size(); ++i) {
     if (replies[i].t_ns - t0 < 500'000'000) first = i + 1;
     if (replies[i].t_ns - t0 <= 1'750'000'000) last = i;
   }
-  ASSERT_LT(first, last);
+  if (first >= last) return -1.0;
   const auto& a = replies[first].message.planned().cartesian().pos();
   const auto& b = replies[last].message.planned().cartesian().pos();
   const double seconds = static_cast<double>(replies[last].t_ns - replies[first].t_ns) * 1e-9;
-  ASSERT_GT(seconds, 1.0);
-  const double speed_mm_s = std::hypot(b.x() - a.x(), b.y() - a.y(), b.z() - a.z()) / seconds;
-  std::printf("reference speed with every EgmRobot twice: %.1f mm/s over %.2f s (%zu answers)\n",
-              speed_mm_s, seconds, last - first);
+  return std::hypot(b.x() - a.x(), b.y() - a.y(), b.z() - a.z()) / seconds;
+}
+
+// Below: every EgmRobot twice, 10 ms apart, streamed without waiting for answers (as a
+// controller does): 100 datagrams a second for a 20 ms cycle. Programmed motion at 60 mm/s: the
+// reference the daemon streams must move 60 mm per second of time, not per 50 syncs.
+TEST_F(DaemonTest, DuplicatedEgmRobotDatagramsAreNoSyncs) {
+  // Byte for byte again (a duplicating network, a replay): the copies are not syncs.
+  fakes::FakeEgmRobot egm;
+  const std::uint16_t port = free_udp_port();
+  write_config(egm_at_20ms(port));
+  egm.set_target_port(port);
+  egm.follow(true);
+  egm.repeat_each(2);
+  auto daemon = start({}, false);
+  egm.stream_every(10ms);
+  ASSERT_TRUE(egm.wait_for_replies(100, 30s)) << daemon->stderr_text();
+  egm.stop_streaming();
+  const std::uint64_t sent = egm.sent();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(5s), 0) << daemon->stderr_text();
+  const auto replies = egm.replies();
+  const double speed_mm_s = streamed_speed_mm_s(replies);
+  std::printf("every EgmRobot twice: %zu answers to %llu datagrams, reference %.1f mm/s\n",
+              replies.size(), static_cast<unsigned long long>(sent), speed_mm_s);
+  EXPECT_LE(replies.size(), sent / 2 + 2) << "one answer per message, none per copy";
+  EXPECT_LE(speed_mm_s, 60.0 * 1.1);
+  EXPECT_GE(speed_mm_s, 60.0 * 0.5) << "and the reference did move";
+}
+
+TEST_F(DaemonTest, ExtraEgmRobotSyncsDoNotSpeedTheReferenceUp) {
+  // Each message followed 10 ms later by a copy with a new seqno and tm (a sender that passes
+  // for the robot): 100 syncs a second for a 20 ms cycle, each answered, and the programmed
+  // 60 mm/s still holds per second of time.
+  fakes::FakeEgmRobot egm;
+  const std::uint16_t port = free_udp_port();
+  write_config(egm_at_20ms(port));
+  egm.set_target_port(port);
+  egm.follow(true);
+  egm.repeat_each(2, /*renumbered=*/true);
+  auto daemon = start({}, false);
+  egm.stream_every(10ms);
+  ASSERT_TRUE(egm.wait_for_replies(200, 30s)) << daemon->stderr_text();
+  egm.stop_streaming();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(5s), 0) << daemon->stderr_text();
+  const auto replies = egm.replies();
+  const double speed_mm_s = streamed_speed_mm_s(replies);
+  std::printf("an extra sync after every EgmRobot: %zu answers, reference %.1f mm/s\n",
+              replies.size(), speed_mm_s);
   EXPECT_LE(speed_mm_s, 60.0 * 1.1) << "the programmed speed holds per second, not per sync";
   EXPECT_GE(speed_mm_s, 60.0 * 0.5) << "and the reference did move" << daemon->stderr_text();
+}
+
+TEST_F(DaemonTest, AnotherPortOfTheRobotsAddressIsNeverAnswered) {
+  // A sender on the robot's own address (127.0.0.1) but another port streams EgmRobot of its
+  // own, with higher seqnos, while the robot's session runs: never answered, the session stays
+  // the robot's.
+  fakes::FakeEgmRobot egm;
+  fakes::FakeEgmRobot other;
+  const std::uint16_t port = free_udp_port();
+  write_config(egm_at_20ms(port));
+  egm.set_target_port(port);
+  other.set_target_port(port);
+  egm.follow(true);
+  other.set_next_seqno(100000);
+  auto daemon = start({}, false);
+  egm.stream_every(20ms);
+  ASSERT_TRUE(egm.wait_for_replies(20, 10s)) << daemon->stderr_text();
+  const std::size_t before = egm.reply_count();
+  other.stream_every(7ms);
+  std::this_thread::sleep_for(1s);
+  other.stop_streaming();
+  const std::size_t during = egm.reply_count() - before;
+  egm.stop_streaming();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(5s), 0) << daemon->stderr_text();
+  EXPECT_EQ(other.reply_count(), 0u) << "the other port got answers";
+  EXPECT_GT(other.sent(), 100u);
+  EXPECT_GT(during, 25u) << "the robot kept its session: " << daemon->stderr_text();
+}
+
+TEST_F(DaemonTest, AnInjectedEgmRobotBeforeTheStreamStartsNothing) {
+  // Just before the robot starts streaming, one EgmRobot from the robot's address (another
+  // port) says the robot stands 300 mm away, planned and measured alike. The session must start
+  // from the robot's own pose, and nothing is streamed to the injector.
+  fakes::FakeEgmRobot egm;
+  fakes::FakeEgmRobot injector;
+  const std::uint16_t port = free_udp_port();
+  write_config(egm_at_20ms(port));
+  egm.set_target_port(port);
+  injector.set_target_port(port);
+  injector.edit_template([](abb::egm::EgmRobot& m) {
+    m.mutable_feedback()->mutable_cartesian()->mutable_pos()->set_x(1100.0);
+    m.mutable_planned()->mutable_cartesian()->mutable_pos()->set_x(1100.0);
+  });
+  injector.set_next_seqno(5000);
+  egm.follow(true);
+  auto daemon = start({}, false);
+  std::this_thread::sleep_for(200ms);  // the daemon is up and listening
+  injector.send_now();
+  egm.stream_every(20ms);
+  ASSERT_TRUE(egm.wait_for_replies(25, 10s)) << daemon->stderr_text();
+  egm.stop_streaming();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(5s), 0) << daemon->stderr_text();
+  EXPECT_EQ(injector.reply_count(), 0u);
+  // Every answer the robot got is near where it stands (800, 0, 1000): the programmed 60 mm/s
+  // moves it 1.2 mm a cycle, never 300 mm.
+  const auto replies = egm.replies();
+  ASSERT_FALSE(replies.empty());
+  const auto& first = replies.front().message.planned().cartesian().pos();
+  EXPECT_NEAR(first.x(), 800.0, 2.0);
+  for (const auto& r : replies) {
+    const auto& p = r.message.planned().cartesian().pos();
+    EXPECT_LT(std::hypot(p.x() - 800.0, p.y(), p.z() - 1000.0), 50.0);
+  }
 }
 
 TEST_F(DaemonTest, TestSignalRunsOnTheRobotsClock) {

@@ -87,14 +87,23 @@ void FakeEgmRobot::follow(bool on) {
   follow_ = on;
 }
 
-void FakeEgmRobot::repeat_each(int copies) {
+void FakeEgmRobot::repeat_each(int copies, bool renumbered) {
   std::lock_guard<std::mutex> lock(mutex_);
   copies_ = std::max(copies, 1);
+  renumbered_ = renumbered;
 }
 
 void FakeEgmRobot::send_locked() {
   if (copies_left_ > 0) {
     --copies_left_;
+    if (renumbered_) {
+      abb::egm::EgmRobot copy;
+      copy.ParseFromString(last_bytes_);
+      copy.mutable_header()->set_seqno(next_seqno_++);
+      copy.mutable_header()->set_tm(
+          static_cast<std::uint32_t>((util::monotonic_now_ns() - start_ns_) / 1'000'000));
+      last_bytes_ = copy.SerializeAsString();
+    }
   } else {
     template_.mutable_header()->set_seqno(next_seqno_++);
     template_.mutable_header()->set_tm(

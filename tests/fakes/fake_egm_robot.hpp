@@ -53,10 +53,11 @@ class FakeEgmRobot {
   /// motors on, EGM running, RAPID running, convergence met.
   void edit_template(const std::function<void(abb::egm::EgmRobot&)>& edit);
   void set_next_seqno(std::uint32_t seqno);
-  /// Each message sent `copies` times, byte for byte (seqno and tm too), in consecutive sends:
-  /// streamed every P, the robot's own rate is one message every copies * P (a duplicating
-  /// network, or a neighbour replaying what it hears).
-  void repeat_each(int copies);
+  /// Each message sent `copies` times in consecutive sends: streamed every P, the robot's own
+  /// rate is one message every copies * P. Byte for byte (seqno and tm too: a duplicating
+  /// network, a neighbour replaying what it hears), or with `renumbered` a new seqno and tm on
+  /// each copy (a sender that passes for the robot, extra syncs with the same poses).
+  void repeat_each(int copies, bool renumbered = false);
   /// Each EgmSensor's planned pose becomes the next message's feedback and planned pose.
   void follow(bool on);
 
@@ -91,6 +92,7 @@ class FakeEgmRobot {
   std::uint32_t next_seqno_ = 1;
   bool follow_ = false;
   int copies_ = 1;
+  bool renumbered_ = false;
   int copies_left_ = 0;  // more sends of last_bytes_ before the next message
   std::string last_bytes_;
   util::Nanos period_ns_ = 0;  // 0: not streaming

@@ -2,21 +2,33 @@
 // The robot link over ABB's Externally Guided Motion (RobotWare option 689-1): the controller's
 // UdpUc device sends an EgmRobot every \SampleRate ms (4) to robot.egm.port on this PC; each
 // send() answers with one EgmSensor carrying the next planned pose, to the address and port the
-// newest EgmRobot came from. Wire format: protocol/egm.hpp (hand codec, no heap).
+// session's first EgmRobot came from. Wire format: protocol/egm.hpp (hand codec, no heap). EGM
+// has no authentication: what this link checks only keeps a careless or hostile neighbour from
+// passing for the robot within a session, it does not replace a network of the robot's own.
 //
-// - A "session" (LinkState::connected) begins with the first valid EgmRobot from robot.host and
-//   ends when none has come for robot.egm.timeout_s; each new session starts the planned pose
-//   from the robot's own (planned.cartesian, else feedBack.cartesian) and counts in connects.
+// - A "session" (LinkState::connected) begins with the second of two valid EgmRobot from
+//   robot.host, the same port, newer, within robot.egm.timeout_s and standing where the first
+//   said (a single datagram starts nothing: unconfirmed_starts), and ends when none has come for
+//   robot.egm.timeout_s; it is pinned to that address and port (datagrams from another port count
+//   as foreign and get no answer until the session ends). A session starts from the robot's own
+//   state, its measured pose (feedBack.cartesian), and only when EGM's planned pose is within
+//   robot.egm.max_tracking_error_mm of it (else: refused_starts, the reason in last_error(),
+//   nothing streamed).
 // - The planned pose is the fixed tool's (EGMActPose \Tool, its TCP at L_mid): each command's
 //   step is applied on the PC by an EgmTargetModel (the socket module's RelTool, with the TCP
 //   offset dz), a STOP holds the robot where its feedback says it is, a frame without MOTION
-//   repeats the planned pose.
+//   repeats the planned pose. While the robot's condition is tracking_lost (its measured pose
+//   beyond max_tracking_error_mm from the planned one), in any state of the daemon, every answer
+//   holds it where it stands.
 // - latest_status() presents the newest EgmRobot as a status frame: the measured pose (feedBack,
 //   orientation as Euler ZYX), the controller's time stamp as clock_ms, and, since EGM takes
-//   every reference at once and acknowledges none, seq = the last command sent.
+//   every reference at once and acknowledges none, seq = the last command sent. An EgmRobot
+//   whose seqno is not newer than the newest (a duplicate, a replay) is no status and no sync
+//   (seq_echoes).
 // - Datagrams from any other address, and datagrams that are no EgmRobot DATA message with a
-//   header and a measured pose, are counted (foreign_datagrams, bad_datagrams), named in
-//   last_error() and otherwise ignored; seqno gaps are counted in messages_lost.
+//   header and a measured pose, are counted (foreign_datagrams, bad_datagrams) and otherwise
+//   ignored; last_error() says why the last session ended while one is pending, else names the
+//   last datagram ignored; seqno gaps are counted in messages_lost.
 // Every call is bounded, non-blocking but for wait_status()'s ppoll(), and allocation-free after
 // open().
 #include <array>

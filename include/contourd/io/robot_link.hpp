@@ -19,13 +19,15 @@ struct LinkStats {
   std::uint64_t status_frames = 0;
   std::uint64_t kernel_stamped_frames = 0;  ///< frames stamped with the kernel's receive time
   std::uint64_t seq_gaps = 0;               ///< status seq jumped by more than one
-  std::uint64_t seq_echoes = 0;             ///< status seq repeated
+  std::uint64_t seq_echoes = 0;             ///< status seq repeated (EGM: or older: ignored)
   std::uint64_t connects = 0;               ///< successful connections so far
   std::uint64_t protocol_errors = 0;        ///< bad frames (connection closed on each)
   std::uint64_t send_failures = 0;
-  std::uint64_t messages_lost = 0;      ///< EGM: messages missing from the seqno sequence
-  std::uint64_t foreign_datagrams = 0;  ///< EGM: from an address that is not robot.host
-  std::uint64_t bad_datagrams = 0;      ///< EGM: not a decodable EgmRobot DATA message
+  std::uint64_t messages_lost = 0;       ///< EGM: messages missing from the seqno sequence
+  std::uint64_t foreign_datagrams = 0;   ///< EGM: not from robot.host, or not the session's port
+  std::uint64_t bad_datagrams = 0;       ///< EGM: not a decodable EgmRobot DATA message
+  std::uint64_t refused_starts = 0;      ///< EGM: planned far from feedback: no session started
+  std::uint64_t unconfirmed_starts = 0;  ///< EGM: a session's first EgmRobot, not confirmed yet
 };
 
 enum class SendStatus : std::uint8_t { sent, not_connected, would_block, error };

@@ -82,10 +82,13 @@ TEST(EgmRobotLinkAlloc, NoHeapCallInAThousandCyclesNorOnTheFaultPaths) {
     link.poll(monotonic_now_ns());
     if (link.send(command) != SendStatus::sent) ++not_sent;
   }
-  // Silence ends the session; the next message starts another.
+  // Silence ends the session; the next two messages start another (the first proposes it).
   uncounted([&] { robot.stop_streaming(); });
   const bool ended = test::drive_until(link, [&] { return link.state() != LinkState::connected; });
-  uncounted([&] { robot.send_now(); });
+  uncounted([&] {
+    robot.send_now();
+    robot.send_now();
+  });
   const bool again = test::drive_until(link, [&] { return link.stats().connects == 2; });
   const bool sent_again = link.send(command) == SendStatus::sent;
   counting = false;

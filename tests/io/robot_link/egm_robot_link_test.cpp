@@ -44,16 +44,23 @@ struct Rig {
     robot.set_target_port(link->local_port());
   }
 
-  /// Sends one message and drives the link until it has taken it (or something else changed).
+  std::uint64_t taken() const {
+    const LinkStats& s = link->stats();
+    return s.status_frames + s.bad_datagrams + s.foreign_datagrams + s.seq_echoes +
+           s.unconfirmed_starts + s.refused_starts;
+  }
+
+  /// Sends one message and drives the link until it has taken it (or something else changed);
+  /// when that message was the first of a would-be session, a second one to confirm it.
   bool deliver() {
-    const std::uint64_t before = link->stats().status_frames + link->stats().bad_datagrams +
-                                 link->stats().foreign_datagrams + link->stats().seq_echoes;
+    const std::uint64_t candidates = link->stats().unconfirmed_starts;
+    std::uint64_t before = taken();
     robot.send_now();
-    return drive_until(*link, [&] {
-      return link->stats().status_frames + link->stats().bad_datagrams +
-                 link->stats().foreign_datagrams + link->stats().seq_echoes >
-             before;
-    });
+    if (!drive_until(*link, [&] { return taken() > before; })) return false;
+    if (link->stats().unconfirmed_starts == candidates) return true;
+    before = taken();
+    robot.send_now();
+    return drive_until(*link, [&] { return taken() > before; });
   }
 
   protocol::CommandFrame motion(float ddx, float ddy, float ddz) const {
@@ -156,17 +163,106 @@ TEST(EgmRobotLink, AStopHoldsTheRobotWhereItsFeedbackSaysItIs) {
   EXPECT_NEAR(r.robot.replies()[1].message.planned().cartesian().pos().x(), 795.0, 1e-9);
 }
 
-TEST(EgmRobotLink, TheAnswerGoesWhereTheNewestMessageCameFrom) {
+TEST(EgmRobotLink, TheSessionAnswersOnlyThePortItStartedWith) {
   Rig r;
   ASSERT_TRUE(r.deliver());
   fakes::FakeEgmRobot second;  // the same address (127.0.0.1), another port
   second.set_target_port(r.link->local_port());
   second.set_next_seqno(2);
   second.send_now();
-  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->stats().status_frames == 2; }));
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->stats().foreign_datagrams == 1; }));
+  EXPECT_EQ(r.link->stats().status_frames, 1u) << "no sync from another port";
+  EXPECT_NE(std::string(r.link->last_error()).find("the session's robot is"), std::string::npos)
+      << r.link->last_error();
   ASSERT_EQ(r.link->send(r.motion(1, 0, 0)), SendStatus::sent);
-  ASSERT_TRUE(second.wait_for_replies(1, 2000ms));
-  EXPECT_EQ(r.robot.reply_count(), 0u);
+  ASSERT_TRUE(r.robot.wait_for_replies(1, 2000ms));
+  EXPECT_EQ(second.reply_count(), 0u) << "never answered";
+}
+
+TEST(EgmRobotLink, ARepeatedOrOlderSeqnoIsNoSync) {
+  Rig r;
+  r.robot.set_next_seqno(10);
+  ASSERT_TRUE(r.deliver());  // 10 proposes the session, 11 confirms it: the newest is 11
+  ASSERT_EQ(r.link->stats().status_frames, 1u);
+  r.robot.set_next_seqno(11);  // the same message again
+  ASSERT_TRUE(r.deliver());
+  r.robot.set_next_seqno(7);  // an older one
+  ASSERT_TRUE(r.deliver());
+  EXPECT_EQ(r.link->stats().status_frames, 1u);
+  EXPECT_EQ(r.link->stats().seq_echoes, 2u);
+  EXPECT_NE(std::string(r.link->last_error()).find("seqno 7 ignored"), std::string::npos)
+      << r.link->last_error();
+  r.robot.set_next_seqno(12);
+  ASSERT_TRUE(r.deliver());
+  EXPECT_EQ(r.link->stats().status_frames, 2u) << "the next new one is";
+}
+
+TEST(EgmRobotLink, OneDatagramStartsNoSession) {
+  Rig r;
+  // A single EgmRobot (injected before the robot's stream, or the robot's own first): nothing.
+  r.robot.send_now();
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->stats().unconfirmed_starts == 1; }));
+  EXPECT_EQ(r.link->state(), LinkState::disconnected);
+  EXPECT_EQ(r.link->send(r.motion(1, 0, 0)), SendStatus::not_connected);
+  // The next from another port, or one standing elsewhere, proposes again instead.
+  fakes::FakeEgmRobot other;
+  other.set_target_port(r.link->local_port());
+  other.set_next_seqno(2);
+  other.send_now();
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->stats().unconfirmed_starts == 2; }));
+  r.robot.edit_template([](abb::egm::EgmRobot& m) {
+    m.mutable_feedback()->mutable_cartesian()->mutable_pos()->set_x(1100.0);
+    m.mutable_planned()->mutable_cartesian()->mutable_pos()->set_x(1100.0);
+  });
+  r.robot.send_now();  // 300 mm from where the other one stood
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->stats().unconfirmed_starts == 3; }));
+  EXPECT_EQ(r.link->state(), LinkState::disconnected);
+  // Two in a row from the same robot, standing still: the session starts, at its own pose.
+  r.robot.send_now();
+  ASSERT_TRUE(drive_until(*r.link, [&] { return r.link->state() == LinkState::connected; }));
+  EXPECT_EQ(r.link->stats().connects, 1u);
+  EXPECT_EQ(other.reply_count(), 0u);
+}
+
+TEST(EgmRobotLink, ASessionStartsOnlyWhereTheRobotStands) {
+  Rig r;  // max_tracking_error_mm 20
+  // A message whose planned pose is 300 mm from its measured one (an injected target): refused.
+  r.robot.edit_template([](abb::egm::EgmRobot& m) {
+    m.mutable_planned()->mutable_cartesian()->mutable_pos()->set_x(1100.0);
+  });
+  ASSERT_TRUE(drive_until(*r.link, [&] {
+    r.robot.send_now();
+    return r.link->stats().refused_starts > 0;
+  }));
+  EXPECT_EQ(r.link->state(), LinkState::disconnected);
+  EXPECT_NE(std::string(r.link->last_error()).find("300.0 mm from the measured one"),
+            std::string::npos)
+      << r.link->last_error();
+  EXPECT_EQ(r.link->send(r.motion(1, 0, 0)), SendStatus::not_connected) << "nothing streamed";
+  // Planned and measured agree a little apart: the session starts at the measured pose.
+  r.robot.edit_template([](abb::egm::EgmRobot& m) {
+    m.mutable_planned()->mutable_cartesian()->mutable_pos()->set_x(810.0);
+  });
+  ASSERT_TRUE(r.deliver());
+  ASSERT_EQ(r.link->state(), LinkState::connected);
+  ASSERT_EQ(r.link->send(r.motion(0, 0, 0)), SendStatus::sent);
+  EXPECT_NEAR(r.last_planned().pos().x(), 800.0, 1e-9) << "from feedBack, not planned";
+}
+
+TEST(EgmRobotLink, ALostTrackHoldsTheRobotWhereItStandsInAnyState) {
+  Rig r;  // max_tracking_error_mm 20
+  ASSERT_TRUE(r.deliver());
+  // The reference runs 30 mm ahead of a robot that does not follow: tracking_lost, and the
+  // next answer is the robot's own pose, whatever the frame asks for.
+  for (int i = 0; i < 6; ++i) ASSERT_EQ(r.link->send(r.motion(0, 5, 0)), SendStatus::sent);
+  ASSERT_TRUE(r.deliver());
+  ASSERT_EQ(r.link->condition(), RobotCondition::tracking_lost);
+  ASSERT_EQ(r.link->send(r.motion(0, 5, 0)), SendStatus::sent);
+  ASSERT_TRUE(r.robot.wait_for_replies(7, 2000ms));
+  const auto& held = r.robot.replies().back().message.planned().cartesian().pos();
+  EXPECT_NEAR(held.x(), 800.0, 1e-9);
+  EXPECT_NEAR(held.y(), 0.0, 1e-9);
+  EXPECT_NEAR(held.z(), 1000.0, 1e-9);
 }
 
 TEST(EgmRobotLink, TheRobotsConditionComesFromItsNewestMessage) {
@@ -212,8 +308,8 @@ TEST(EgmRobotLink, TheRobotsConditionComesFromItsNewestMessage) {
 
 TEST(EgmRobotLink, SeqnoGapsAreCountedAndBeyondTheLimitAreTheRobotsCondition) {
   Rig r;  // max_seqno_gap 3
-  r.robot.set_next_seqno(10);
-  ASSERT_TRUE(r.deliver());
+  r.robot.set_next_seqno(9);
+  ASSERT_TRUE(r.deliver());    // 9 proposes, 10 confirms
   r.robot.set_next_seqno(13);  // 11, 12 lost: a jump of 3, within the limit
   ASSERT_TRUE(r.deliver());
   EXPECT_EQ(r.link->stats().seq_gaps, 1u);
