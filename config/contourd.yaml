@@ -222,6 +222,11 @@ robot:
   egm:
     port: 6510               # UDP port contourd listens on: the UdpUc device's remote port in
                              # the controller's SIO.cfg; 1 to 65535. default: 6510
+    listen_address: ""       # The local address it listens on: "" = the one the PC reaches
+                             # robot.host through (the robot's network only), or a numeric
+                             # address (0.0.0.0 or :: for every interface). EGM has no
+                             # authentication: give the robot a network of its own
+                             # (rapid/README.md, "ContourEGM"). default: ""
     timeout_s: 0.1           # No EgmRobot from robot.host for this long ends the session (a
                              # link_down fault while running), s; more than 0, up to 60.
                              # default: 0.1

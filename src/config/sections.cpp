@@ -414,6 +414,18 @@ void read_robot(MapReader& top, RobotConfig& r) {
   m.choice("interface", r.interface, Need::optional, robot_interface_choices);
   MapReader egm = m.child("egm", Need::optional);
   egm.integer("port", r.egm.port, Need::optional, 1, 65535);
+  const Field listen = egm.text("listen_address", r.egm.listen_address, Need::optional, true);
+  if (listen.valid && !r.egm.listen_address.empty()) {
+    boost::system::error_code not_an_address;
+    boost::asio::ip::make_address(r.egm.listen_address, not_an_address);
+    if (not_an_address) {
+      m.diagnostics().add(listen.mark, listen.path,
+                          "'" + r.egm.listen_address +
+                              "' is no numeric IPv4 or IPv6 address; allowed: \"\" (the address "
+                              "that routes to robot.host) or a numeric local address (0.0.0.0 "
+                              "or :: for every interface)");
+    }
+  }
   egm.number("timeout_s", r.egm.timeout_s, Need::optional,
              above_up_to(0.0, max_link_timeout_s, "s"));
   egm.integer("max_seqno_gap", r.egm.max_seqno_gap, Need::optional, 1, 1000);

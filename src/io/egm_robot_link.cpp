@@ -92,6 +92,54 @@ util::Status check_options(const EgmLinkOptions& o) {
   return {};
 }
 
+/// The address to listen on, with options.port: robot.egm.listen_address, or when it is "" the
+/// local address the kernel would send to the robot from (a UDP connect() sends nothing). Once,
+/// at start-up.
+util::Result<sockaddr_storage> listen_address(const EgmLinkOptions& o,
+                                              const sockaddr_storage& robot) {
+  sockaddr_storage local{};
+  const int family = robot.ss_family;
+  const socklen_t len = family == AF_INET ? sizeof(sockaddr_in) : sizeof(sockaddr_in6);
+  if (o.listen_address.empty()) {
+    const int probe = ::socket(family, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_storage to = robot;
+    if (family == AF_INET) {
+      reinterpret_cast<sockaddr_in&>(to).sin_port = htons(o.port);
+    } else {
+      reinterpret_cast<sockaddr_in6&>(to).sin6_port = htons(o.port);
+    }
+    socklen_t got = sizeof local;
+    const bool routed = probe >= 0 &&
+                        ::connect(probe, reinterpret_cast<const sockaddr*>(&to), len) == 0 &&
+                        ::getsockname(probe, reinterpret_cast<sockaddr*>(&local), &got) == 0;
+    const int e = errno;
+    if (probe >= 0) ::close(probe);
+    if (!routed) {
+      return util::fail("robot.egm.listen_address: no local address routes to robot.host '" +
+                        o.host + "' (" + strerrordesc_np(e) +
+                        "); allowed: \"\" once the robot's network is up, or a numeric local "
+                        "address (0.0.0.0 or :: for every interface)");
+    }
+  } else {
+    local.ss_family = static_cast<sa_family_t>(family);
+    void* addr = family == AF_INET
+                     ? static_cast<void*>(&reinterpret_cast<sockaddr_in&>(local).sin_addr)
+                     : static_cast<void*>(&reinterpret_cast<sockaddr_in6&>(local).sin6_addr);
+    if (::inet_pton(family, o.listen_address.c_str(), addr) != 1) {
+      return util::fail("robot.egm.listen_address: '" + o.listen_address + "' is no " +
+                        (family == AF_INET ? "IPv4" : "IPv6") +
+                        " address (robot.host is one); allowed: \"\" or a numeric local address "
+                        "of the robot's family");
+    }
+  }
+  if (family == AF_INET) {
+    reinterpret_cast<sockaddr_in&>(local).sin_port = htons(o.port);
+  } else {
+    reinterpret_cast<sockaddr_in6&>(local).sin6_port = htons(o.port);
+  }
+  return local;
+}
+
 /// The robot's address, IPv4 preferred. Once, at start-up: name resolution has no time bound.
 util::Result<sockaddr_storage> resolve_robot(const std::string& host) {
   addrinfo hints{};
@@ -368,24 +416,15 @@ util::Result<std::unique_ptr<EgmRobotLink>> EgmRobotLink::open(const EgmLinkOpti
     return util::fail(std::string("robot.egm: cannot open a UDP socket: ") +
                       strerrordesc_np(errno));
   }
-  sockaddr_storage local{};
-  socklen_t local_len = 0;
-  if (family == AF_INET) {
-    auto& v4 = reinterpret_cast<sockaddr_in&>(local);
-    v4.sin_family = AF_INET;
-    v4.sin_addr.s_addr = htonl(INADDR_ANY);
-    v4.sin_port = htons(options.port);
-    local_len = sizeof(sockaddr_in);
-  } else {
-    auto& v6 = reinterpret_cast<sockaddr_in6&>(local);
-    v6.sin6_family = AF_INET6;
-    v6.sin6_addr = in6addr_any;
-    v6.sin6_port = htons(options.port);
-    local_len = sizeof(sockaddr_in6);
-  }
+  const util::Result<sockaddr_storage> listen = listen_address(options, impl->robot);
+  if (!listen.ok()) return util::fail(listen.error());
+  sockaddr_storage local = listen.value();
+  const socklen_t local_len = family == AF_INET ? sizeof(sockaddr_in) : sizeof(sockaddr_in6);
   if (::bind(impl->fd, reinterpret_cast<sockaddr*>(&local), local_len) != 0) {
-    return util::fail("robot.egm.port: cannot listen on UDP port " + std::to_string(options.port) +
-                      ": " + strerrordesc_np(errno) +
+    char where[INET6_ADDRSTRLEN + 16];
+    format_endpoint(local, where, sizeof where);
+    return util::fail("robot.egm.port: cannot listen on UDP " + std::string(where) + ": " +
+                      strerrordesc_np(errno) +
                       "; allowed: a free port 1..65535 (the UdpUc device's remote "
                       "port in the controller's SIO.cfg)");
   }

@@ -381,6 +381,16 @@ TEST(ConfigLoaderErrors, TheRobotsClockAloneNeedsTheRobotsSyncs) {
             std::string::npos);
 }
 
+TEST(ConfigLoaderErrors, TheEgmListenAddressIsANumericAddress) {
+  const std::string e =
+      errors_of(minimal_with("host: 127.0.0.1", "host: 127.0.0.1\n  egm: {listen_address: eth0}"));
+  EXPECT_EQ(e.rfind("t.yaml:17:25: robot.egm.listen_address: 'eth0' is no numeric IPv4 or IPv6 "
+                    "address",
+                    0),
+            0u)
+      << e;
+}
+
 TEST(ConfigLoaderErrors, PredictionLagSourceIsOneOfTwo) {
   const std::string bad = minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
                                        "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"

@@ -115,8 +115,8 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  // 13 sections, 2 subsections (control.prediction, robot.egm) and 132 keys
-  EXPECT_EQ(all.size(), 147u);
+  // 13 sections, 2 subsections (control.prediction, robot.egm) and 133 keys
+  EXPECT_EQ(all.size(), 148u);
 }
 
 TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
@@ -248,6 +248,7 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_EQ(c.robot.interface, RobotInterface::egm);
   EXPECT_EQ(c.robot.egm.host, "10.0.0.2");  // robot.host
   EXPECT_EQ(c.robot.egm.port, 6600);
+  EXPECT_EQ(c.robot.egm.listen_address, "10.0.0.1");
   EXPECT_DOUBLE_EQ(c.robot.egm.timeout_s, 0.2);
   EXPECT_EQ(c.robot.egm.max_seqno_gap, 9u);
   EXPECT_DOUBLE_EQ(c.robot.egm.max_tracking_error_mm, 30.0);

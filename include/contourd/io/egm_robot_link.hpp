@@ -46,7 +46,10 @@ namespace contourd::io {
 struct EgmLinkOptions {
   std::string host = "192.168.125.1";  ///< the controller: other senders are not the robot
   std::uint16_t port = protocol::egm::default_port;  ///< UDP port contourd listens on
-  double timeout_s = 0.1;                            ///< no EgmRobot for this long ends a session
+  /// The local address it listens on: "" = the one the kernel routes robot.host through (the
+  /// robot's network only), else a numeric address ("0.0.0.0": every interface).
+  std::string listen_address;
+  double timeout_s = 0.1;               ///< no EgmRobot for this long ends a session
   std::uint32_t max_seqno_gap = 5;      ///< a seqno jump beyond this (4 lost) is messages_lost
   double max_tracking_error_mm = 50.0;  ///< measured pose this far from the reference:
                                         ///< tracking_lost

@@ -108,6 +108,7 @@ robot:
   interface: egm
   egm:
     port: 6600
+    listen_address: 10.0.0.1
     timeout_s: 0.2
     max_seqno_gap: 9
     max_tracking_error_mm: 30

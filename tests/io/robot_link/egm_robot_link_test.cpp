@@ -453,10 +453,33 @@ TEST(EgmRobotLink, BadOptionsAndABusyPortAreOneClearMessage) {
   o = loopback_options();
   o.port = held->local_port();
   const std::string busy = EgmRobotLink::open(o, model).error();
-  EXPECT_NE(
-      busy.find("robot.egm.port: cannot listen on UDP port " + std::to_string(held->local_port())),
-      std::string::npos)
+  EXPECT_NE(busy.find("robot.egm.port: cannot listen on UDP 127.0.0.1:" +
+                      std::to_string(held->local_port())),
+            std::string::npos)
       << busy;
+  o = loopback_options();
+  o.listen_address = "::1";  // robot.host is IPv4
+  EXPECT_NE(EgmRobotLink::open(o, model).error().find("'::1' is no IPv4 address"),
+            std::string::npos);
+}
+
+TEST(EgmRobotLink, ItListensOnlyWhereTheRobotIsReached) {
+  // robot.host 127.0.0.1: by default the link binds 127.0.0.1 alone, so another link can take
+  // the same port on 127.0.0.2; with listen_address 0.0.0.0 it holds the port everywhere.
+  runtime::EgmTarget model;
+  util::Result<std::unique_ptr<EgmRobotLink>> routed =
+      EgmRobotLink::open(loopback_options(), model);
+  ASSERT_TRUE(routed.ok()) << routed.error();
+  EgmLinkOptions beside = loopback_options();
+  beside.port = routed.value()->local_port();
+  beside.listen_address = "127.0.0.2";
+  EXPECT_TRUE(EgmRobotLink::open(beside, model).ok()) << "the port is free on 127.0.0.2";
+  EgmLinkOptions any = loopback_options();
+  any.listen_address = "0.0.0.0";
+  util::Result<std::unique_ptr<EgmRobotLink>> everywhere = EgmRobotLink::open(any, model);
+  ASSERT_TRUE(everywhere.ok()) << everywhere.error();
+  beside.port = everywhere.value()->local_port();
+  EXPECT_FALSE(EgmRobotLink::open(beside, model).ok()) << "0.0.0.0 holds it on 127.0.0.2 too";
 }
 
 }  // namespace
