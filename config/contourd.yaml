@@ -271,11 +271,14 @@ telemetry:
 hmi:
   listen: 127.0.0.1:8080     # The operator's web page (src/hmi/README.md): ADDRESS:PORT, an IPv4
                              # address, localhost or [IPv6]; port 0 takes any free port (the URL
-                             # is logged); "" = no HMI. 0.0.0.0 opens it to the plant network: only
-                             # where the integrator allows it. default: 127.0.0.1:8080
+                             # is logged); "" = no HMI. 0.0.0.0 opens it to the plant network in
+                             # plain HTTP (a warning is logged): only where the integrator allows
+                             # it. default: 127.0.0.1:8080
   token_file: ""             # A file holding the token that the page's actions (reset, stop,
-                             # reload) require; "" = a read-only page. Keep it readable by the
-                             # daemon only (0600). default: ""
+                             # reload) require; "" = a read-only page. A regular file readable
+                             # by the daemon's user only (0600: the start is refused otherwise),
+                             # its first line 16 characters or more; `contourd --make-token FILE`
+                             # writes one. default: ""
 
 safety:
   max_step_mm: 20.0          # Per-cycle translation clamp applied before encoding, mm; more

@@ -120,6 +120,9 @@ int run(const daemon::Options& opt) {
       return daemon::exit_fatal;
     }
     hmi_server = started.take();
+    if (const std::string warning = hmi::network_warning(cfg.hmi.address); !warning.empty()) {
+      spdlog::warn("{}", warning);
+    }
     spdlog::info("HMI at {} ({})", hmi_server->url(),
                  hmi_token.empty() ? "read-only: no hmi.token_file"
                                    : "actions need the token of " + cfg.hmi.token_file);
@@ -205,6 +208,18 @@ int main(int argc, char** argv) {
         return daemon::exit_invalid_config;
       }
       std::printf("%s: valid\n", opt.config.describe().c_str());
+      return daemon::exit_ok;
+    }
+    case daemon::Action::make_token: {
+      const util::Result<std::string> made = hmi::make_token_file(opt.token_path);
+      if (!made.ok()) {
+        std::fprintf(stderr, "contourd: %s\n", made.error().c_str());
+        return daemon::exit_fatal;
+      }
+      std::printf(
+          "%s: a new token, mode 0600 (hmi.token_file: %s; the daemon's user must own it: "
+          "`chown contourd: %s`)\n",
+          opt.token_path.c_str(), opt.token_path.c_str(), opt.token_path.c_str());
       return daemon::exit_ok;
     }
     case daemon::Action::print_config: {

@@ -8,6 +8,7 @@ const char* usage_text() {
   return "usage: contourd --config FILE [--overlay FILE | --set KEY=VALUE]... [--dry-run]\n"
          "       contourd --check-config FILE [--overlay FILE | --set KEY=VALUE]...\n"
          "       contourd --print-config FILE [--overlay FILE | --set KEY=VALUE]...\n"
+         "       contourd --make-token FILE\n"
          "       contourd --version | --help\n"
          "\n"
          "Supervisory controller for robotic contour following with a compliant tool: each cycle\n"
@@ -24,6 +25,8 @@ const char* usage_text() {
          "                       --set sensors.channels.dz.calibration=[[450,-8],[2850,8]])\n"
          "  --dry-run            run the whole cycle against the real devices, but send every\n"
          "                       frame with the MOTION flag cleared (the robot does not move)\n"
+         "  --make-token FILE    write a new random token for the page's actions (hmi.token_file)\n"
+         "                       to FILE, a new file of mode 0600, and exit\n"
          "  --version            print the version and exit\n"
          "  --help               print this text and exit\n"
          "\n"
@@ -47,7 +50,9 @@ util::Result<Options> parse_options(int argc, char** argv) {
   std::string error;
   auto set_action = [&](Action a) {
     if (have_action && o.action != a) {
-      error = "choose one of --config, --check-config, --print-config, --version, --help";
+      error =
+          "choose one of --config, --check-config, --print-config, --make-token, --version, "
+          "--help";
       return false;
     }
     o.action = a;
@@ -72,6 +77,8 @@ util::Result<Options> parse_options(int argc, char** argv) {
       if (!set_action(Action::check_config) || !value(o.config.base)) return util::fail(error);
     } else if (arg == "--print-config") {
       if (!set_action(Action::print_config) || !value(o.config.base)) return util::fail(error);
+    } else if (arg == "--make-token") {
+      if (!set_action(Action::make_token) || !value(o.token_path)) return util::fail(error);
     } else if (arg == "--overlay") {
       if (!value(v)) return util::fail(error);
       o.config.above.push_back(config::Source::file(v));

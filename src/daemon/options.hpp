@@ -7,7 +7,7 @@
 
 namespace contourd::daemon {
 
-enum class Action { run, check_config, print_config, version, help };
+enum class Action { run, check_config, print_config, make_token, version, help };
 
 struct Options {
   Action action = Action::help;
@@ -15,6 +15,7 @@ struct Options {
   /// order given; SIGHUP reads them all again.
   config::Sources config;
   bool dry_run = false;
+  std::string token_path;  ///< --make-token FILE
 };
 
 /// Parses argv, or says what is wrong with it.

@@ -1,7 +1,9 @@
 #include "contourd/hmi/server.hpp"
 
 #include <pthread.h>
+#include <unistd.h>
 
+#include <array>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/address.hpp>
 #include <chrono>
@@ -142,8 +144,24 @@ std::uint16_t Server::port() const { return impl_->bound_port; }
 
 std::string Server::url() const {
   const std::string& a = impl_->options.address;
+  if (a == "0.0.0.0" || a == "::") {
+    std::array<char, 256> host{};
+    if (::gethostname(host.data(), host.size() - 1) == 0 && host[0] != '\0') {
+      return "http://" + std::string(host.data()) + ":" + std::to_string(port()) + "/";
+    }
+  }
   const bool v6 = a.find(':') != std::string::npos;
   return "http://" + (v6 ? "[" + a + "]" : a) + ":" + std::to_string(port()) + "/";
+}
+
+std::string network_warning(const std::string& address) {
+  boost::system::error_code not_an_address;
+  const boost::asio::ip::address a = boost::asio::ip::make_address(address, not_an_address);
+  if (address == "localhost" || (!not_an_address && a.is_loopback())) return "";
+  return "hmi.listen " + address +
+         ": the page is open to the network in plain HTTP (no TLS): its telemetry, and the token "
+         "of every action (reset, stop, reload), can be read by anyone on the path, and the token "
+         "reused. Only on a network the integrator controls; 127.0.0.1 keeps it on this PC";
 }
 
 const ServerCounters& Server::counters() const { return impl_->counters; }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -402,6 +403,43 @@ TEST(HmiServerStart, ATakenPortIsOneClearError) {
   EXPECT_EQ(first.url(), "http://127.0.0.1:" + std::to_string(first.port()) + "/");
 }
 
+TEST(HmiNetwork, APageBeyondThisPcIsWarnedOfAndItsUrlCanBeOpened) {
+  EXPECT_EQ(network_warning("127.0.0.1"), "");
+  EXPECT_EQ(network_warning("127.0.0.2"), "");
+  EXPECT_EQ(network_warning("::1"), "");
+  EXPECT_EQ(network_warning("localhost"), "");
+  for (const char* open : {"0.0.0.0", "::", "192.168.1.20"}) {
+    const std::string w = network_warning(open);
+    EXPECT_EQ(w.rfind(std::string("hmi.listen ") + open +
+                          ": the page is open to the network in "
+                          "plain HTTP (no TLS)",
+                      0),
+              0u)
+        << w;
+    EXPECT_NE(w.find("the token"), std::string::npos);
+  }
+  // Every interface: the URL names this machine, not 0.0.0.0.
+  ServerOptions o = test_options();
+  o.address = "0.0.0.0";
+  Feed feed;
+  SettingsBoard board{control::AxisGains{}};
+  FakeCycle cycle(feed, board);
+  util::Result<std::unique_ptr<Server>> s = Server::start(o, feed, board, cycle);
+  ASSERT_TRUE(s.ok()) << s.error();
+  std::array<char, 256> host{};
+  ASSERT_EQ(::gethostname(host.data(), host.size() - 1), 0);
+  EXPECT_EQ(s.value()->url(),
+            "http://" + std::string(host.data()) + ":" + std::to_string(s.value()->port()) + "/");
+}
+
+// A token file written as an administrator would, with this mode.
+void write_token(const std::string& path, const std::string& text, mode_t mode = 0600) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  ::chmod(path.c_str(), mode);
+}
+
 TEST(HmiTokenFile, IsReadOrRefusedWithItsPath) {
   char dir[] = "/tmp/contourd-token-XXXXXX";
   ASSERT_NE(::mkdtemp(dir), nullptr);
@@ -409,22 +447,70 @@ TEST(HmiTokenFile, IsReadOrRefusedWithItsPath) {
   const util::Result<std::string> missing = read_token_file(path);
   EXPECT_FALSE(missing.ok());
   EXPECT_EQ(missing.error(), "hmi.token_file " + path + ": cannot read: No such file or directory");
-  FILE* f = std::fopen(path.c_str(), "w");
-  std::fputs("  short\n", f);
-  std::fclose(f);
+  write_token(path, "  short\n");
   const util::Result<std::string> short_token = read_token_file(path);
   EXPECT_FALSE(short_token.ok());
   EXPECT_EQ(short_token.error(),
             "hmi.token_file " + path +
-                ": the first line must hold the token, 16 characters or more (e.g. `head -c 24 "
-                "/dev/urandom | base64`)");
-  f = std::fopen(path.c_str(), "w");
-  std::fputs("  0123456789abcdefXYZ \nsecond line\n", f);
-  std::fclose(f);
+                ": the first line must hold the token, 16 characters or more with at least 8 "
+                "different ones (make one with `contourd --make-token FILE`)");
+  write_token(path, "aaaaaaaaaaaaaaaaaaaa\n");  // long enough, no variety
+  EXPECT_FALSE(read_token_file(path).ok());
+  write_token(path, "  0123456789abcdefXYZ \nsecond line\n");
   const util::Result<std::string> token = read_token_file(path);
   ASSERT_TRUE(token.ok()) << token.error();
   EXPECT_EQ(token.value(), "0123456789abcdefXYZ");
   std::remove(path.c_str());
+  ::rmdir(dir);
+}
+
+TEST(HmiTokenFile, IsAKeyItsOwnerAloneCanRead) {
+  char dir[] = "/tmp/contourd-token-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/token";
+  for (const mode_t mode : {0644, 0666, 0640, 0604}) {
+    write_token(path, "0123456789abcdefXYZ\n", mode);
+    const util::Result<std::string> open_to_others = read_token_file(path);
+    ASSERT_FALSE(open_to_others.ok()) << std::oct << mode;
+    char octal[8];
+    std::snprintf(octal, sizeof octal, "%04o", static_cast<unsigned>(mode));
+    EXPECT_EQ(open_to_others.error(), "hmi.token_file " + path + ": mode " + octal +
+                                          " lets its group or others at the token; allowed: "
+                                          "readable by its owner only (run `chmod 600 " +
+                                          path + "`)");
+  }
+  std::remove(path.c_str());
+  // Not a regular file: a directory, /dev/zero (which would never end).
+  EXPECT_NE(read_token_file(dir).error().find("not a regular file"), std::string::npos);
+  EXPECT_NE(read_token_file("/dev/zero").error().find("not a regular file"), std::string::npos);
+  // Longer than a token file: refused after a bounded read.
+  write_token(path, std::string(10000, 'x') + "\n");
+  EXPECT_NE(read_token_file(path).error().find("more than 4096 bytes"), std::string::npos);
+  std::remove(path.c_str());
+  ::rmdir(dir);
+}
+
+TEST(HmiTokenFile, MakeTokenWritesANewRandomOneForItsOwnerAlone) {
+  char dir[] = "/tmp/contourd-token-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/token";
+  const util::Result<std::string> made = make_token_file(path);
+  ASSERT_TRUE(made.ok()) << made.error();
+  EXPECT_EQ(made.value().size(), 32u);
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  const util::Result<std::string> read = read_token_file(path);
+  ASSERT_TRUE(read.ok()) << read.error();
+  EXPECT_EQ(read.value(), made.value());
+  // Never over an existing file; and another one differs.
+  EXPECT_NE(make_token_file(path).error().find("File exists"), std::string::npos);
+  const std::string other = std::string(dir) + "/other";
+  const util::Result<std::string> second = make_token_file(other);
+  ASSERT_TRUE(second.ok());
+  EXPECT_NE(second.value(), made.value());
+  std::remove(path.c_str());
+  std::remove(other.c_str());
   ::rmdir(dir);
 }
 

@@ -70,7 +70,9 @@ class Server {
   Server& operator=(const Server&) = delete;
 
   std::uint16_t port() const;
-  std::string url() const;  ///< http://ADDRESS:PORT/
+  /// http://ADDRESS:PORT/, one a browser can open: for 0.0.0.0 or :: (every interface) the
+  /// machine's host name stands for the address.
+  std::string url() const;
   const ServerCounters& counters() const;
 
   struct Impl;
@@ -83,8 +85,19 @@ class Server {
   std::unique_ptr<Impl> impl_;
 };
 
+/// What an operator must know of a page on `address` (hmi.listen's address): "" on a loopback
+/// address (the PC alone reaches it), else a warning that the page, its telemetry and the token
+/// of every action cross the network unencrypted.
+std::string network_warning(const std::string& address);
+
 /// The token in `path`: its first line, surrounding white space removed. Fails naming the key
-/// and the path when it cannot be read or holds no token.
+/// and the path, and what to do, when it is no regular file, is open to its group or others,
+/// is longer than a token file (4 KiB: read with that bound), or holds no token (16 characters
+/// or more, at least 8 different).
 util::Result<std::string> read_token_file(const std::string& path);
+
+/// `contourd --make-token PATH`: a new random token (32 characters, 192 bits) in a new file of
+/// mode 0600; never replaces a file. Returns the token.
+util::Result<std::string> make_token_file(const std::string& path);
 
 }  // namespace contourd::hmi
