@@ -279,6 +279,11 @@ hmi:
                              # by the daemon's user only (0600: the start is refused otherwise),
                              # its first line 16 characters or more; `contourd --make-token FILE`
                              # writes one. default: ""
+  allowed_hosts: []          # The names the page answers to (a request's Host header): a list of
+                             # host names or addresses; any other gets 403 (a foreign name that
+                             # resolves to this PC is DNS rebinding). [] = the listen address,
+                             # localhost, 127.0.0.1, ::1, this machine's host name and its
+                             # interfaces' addresses. default: []
 
 safety:
   max_step_mm: 20.0          # Per-cycle translation clamp applied before encoding, mm; more

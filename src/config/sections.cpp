@@ -513,6 +513,38 @@ void read_hmi(MapReader& top, HmiConfig& h) {
     }
   }
   m.text("token_file", h.token_file, Need::optional, /*allow_empty=*/true);
+  Field hosts_field;
+  if (const auto hosts = m.node("allowed_hosts", Need::optional, hosts_field)) {
+    Diagnostics& diag = m.diagnostics();
+    const char* allowed =
+        "allowed: a list of host names (letters, digits, '-' and '.') or IP addresses, e.g. "
+        "[cell-pc, cell-pc.plant.example, 192.168.1.20]";
+    if (!hosts->IsSequence()) {
+      diag.add(hosts_field.mark, hosts_field.path,
+               "expected a list, got " + describe_node(*hosts) + "; " + allowed);
+    } else {
+      std::vector<std::string> names;
+      for (std::size_t i = 0; i < hosts->size(); ++i) {
+        const YAML::Node n = (*hosts)[i];
+        const std::string name = n.IsScalar() ? n.Scalar() : std::string();
+        boost::system::error_code not_an_address;
+        boost::asio::ip::make_address(name, not_an_address);
+        const bool plain_name = !name.empty() && name.find_first_not_of(
+                                                     "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRS"
+                                                     "TUVWXYZ0123456789-.") == std::string::npos;
+        if (!plain_name && not_an_address) {
+          const Field at = indexed_field(hosts_field, n, i);
+          diag.add(at.mark, at.path,
+                   (n.IsScalar() ? "'" + yaml::shorten(yaml::printable(name)) + "' is no host name"
+                                 : "expected a host name, got " + describe_node(n)) +
+                       "; " + allowed);
+        } else {
+          names.push_back(name);
+        }
+      }
+      h.allowed_hosts = std::move(names);
+    }
+  }
   m.finish();
 }
 

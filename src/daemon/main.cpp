@@ -108,6 +108,7 @@ int run(const daemon::Options& opt) {
     o.address = cfg.hmi.address;
     o.port = static_cast<std::uint16_t>(cfg.hmi.port);
     o.token = hmi_token;
+    o.allowed_hosts = cfg.hmi.allowed_hosts;
     o.version = CONTOURD_VERSION;
     o.dry_run = opt.dry_run;
     o.period_ms = cfg.cycle.period_s * 1e3;

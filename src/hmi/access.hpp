@@ -6,6 +6,7 @@
 #include <deque>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace contourd::hmi {
 
@@ -17,6 +18,19 @@ bool token_matches(std::string_view given, std::string_view token);
 /// ("http://" + the Host it asked for). No Origin at all (curl, a script) passes: such a client
 /// is no cross-site page, and actions need the token anyway.
 bool same_origin(std::string_view origin, std::string_view host);
+
+/// The name part of a Host header ("pc.local:8080" -> "pc.local", "[::1]:8080" -> "::1"),
+/// lower-case, without a trailing dot.
+std::string host_name_of(std::string_view host_header);
+
+/// True when the request's Host names this server: one of `allowed` (names or addresses,
+/// compared without case). A page reached under a foreign name (DNS rebinding: an attacker's
+/// name resolving to this PC) is refused before anything is served.
+bool host_allowed(std::string_view host_header, const std::vector<std::string>& allowed);
+
+/// hmi.allowed_hosts' default for a server on `listen_address`: that address, localhost,
+/// 127.0.0.1, ::1, this machine's host name and the addresses of its interfaces.
+std::vector<std::string> default_allowed_hosts(const std::string& listen_address);
 
 using Clock = std::chrono::steady_clock;
 

@@ -90,11 +90,35 @@ void HttpSession::refuse_malformed(http::status status, const std::string& what)
   send(reply(status, what + "\n", text_type), /*close=*/true);
 }
 
+namespace {
+// At most 64 characters of a client's text, anything but printable ASCII as '?': for the log.
+std::string printable_prefix(std::string_view text) {
+  std::string out(text.substr(0, 64));
+  for (char& c : out) {
+    if (c < 0x20 || c > 0x7e) c = '?';
+  }
+  return out;
+}
+}  // namespace
+
 void HttpSession::handle(Request&& req) {
   version_ = req.version();
   keep_alive_ = req.keep_alive();
   const std::string_view path = path_of(req.target());
   const bool get = req.method() == http::verb::get || req.method() == http::verb::head;
+
+  // Only our own names: a page under a foreign one (DNS rebinding) gets nothing, not even the
+  // WebSocket's upgrade.
+  if (!host_allowed(req[http::field::host], server_.allowed_hosts)) {
+    server_.counters.bad_requests++;
+    if (server_.bad_request_log.allow(Clock::now())) {
+      server_.log(spdlog::level::warn, "hmi: {}: Host '{}' refused (403){}", peer_,
+                  printable_prefix(req[http::field::host]), server_.bad_request_log.suffix());
+    }
+    return send(reply(http::status::forbidden,
+                      "this server does not answer to that Host (hmi.allowed_hosts)\n", text_type),
+                true);
+  }
 
   if (path == "/ws") {
     if (!beast::websocket::is_upgrade(req)) {

@@ -8,6 +8,7 @@
 #include <boost/asio/ip/address.hpp>
 #include <chrono>
 
+#include "access.hpp"
 #include "http_session.hpp"
 #include "messages.hpp"
 #include "server_impl.hpp"
@@ -17,6 +18,7 @@ namespace contourd::hmi {
 
 Server::Impl::Impl(const ServerOptions& o, Feed& f, SettingsBoard& s, ActionTarget& a)
     : options(o),
+      allowed_hosts(o.allowed_hosts.empty() ? default_allowed_hosts(o.address) : o.allowed_hosts),
       feed(f),
       settings(s),
       actions(a),

@@ -58,6 +58,7 @@ struct Server::Impl {
   }
 
   ServerOptions options;
+  std::vector<std::string> allowed_hosts;  ///< options.allowed_hosts, or their default
   Feed& feed;
   SettingsBoard& settings;
   ActionTarget& actions;

@@ -391,6 +391,17 @@ TEST(ConfigLoaderErrors, TheEgmListenAddressIsANumericAddress) {
       << e;
 }
 
+TEST(ConfigLoaderErrors, AllowedHostsAreHostNames) {
+  const std::string e = errors_of(minimal_plus("hmi:\n  allowed_hosts: [cell-pc, \"a b\"]\n"));
+  EXPECT_EQ(e.rfind("t.yaml:20:28: hmi.allowed_hosts[1]: 'a b' is no host name; allowed: a list "
+                    "of host names",
+                    0),
+            0u)
+      << e;
+  EXPECT_NE(errors_of(minimal_plus("hmi:\n  allowed_hosts: cell-pc\n")).find("expected a list"),
+            std::string::npos);
+}
+
 TEST(ConfigLoaderErrors, PredictionLagSourceIsOneOfTwo) {
   const std::string bad = minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
                                        "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"

@@ -115,8 +115,8 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(shipped_path), "", shipped);
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
-  // 13 sections, 2 subsections (control.prediction, robot.egm) and 133 keys
-  EXPECT_EQ(all.size(), 148u);
+  // 13 sections, 2 subsections (control.prediction, robot.egm) and 134 keys
+  EXPECT_EQ(all.size(), 149u);
 }
 
 TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
@@ -269,6 +269,7 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_EQ(c.hmi.address, "::1");
   EXPECT_EQ(c.hmi.port, 9090);
   EXPECT_EQ(c.hmi.token_file, "/etc/contourd/hmi.token");
+  EXPECT_EQ(c.hmi.allowed_hosts, (std::vector<std::string>{"cell-pc", "::1"}));
 
   EXPECT_DOUBLE_EQ(c.safety.max_step_mm, 5.0);
   EXPECT_DOUBLE_EQ(c.safety.max_rotation_step_deg, 1.5);

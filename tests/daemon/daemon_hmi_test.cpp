@@ -105,12 +105,12 @@ TEST_F(DaemonHmiTest, AbuseCostsTheCycleNothingAndTheLogLittle) {
   std::atomic<int> answered{0};
   std::thread abuser([&] {
     const std::vector<std::string> junk{
-        "GET /../../../../etc/passwd HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
-        "GET /%2e%2e/%2e%2e/etc/shadow HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
-        "GET / HTTP/1.1\r\nHost: x\r\nX-Pad: " + std::string(30000, 'a') + "\r\n\r\n",
-        "POST /api/action/stop HTTP/1.1\r\nHost: x\r\nContent-Length: 999999\r\n\r\n",
+        "GET /../../../../etc/passwd HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n",
+        "GET /%2e%2e/%2e%2e/etc/shadow HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n",
+        "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Pad: " + std::string(30000, 'a') + "\r\n\r\n",
+        "POST /api/action/stop HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 999999\r\n\r\n",
         std::string("\x16\x03\x01\x00\xff\x01\x00\x00\xfb\x03\x03\r\n\r\n", 15),
-        std::string("POST /api/action/stop HTTP/1.1\r\nHost: x\r\nConnection: close\r\n") +
+        std::string("POST /api/action/stop HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n") +
             "X-Contourd-Token: guess\r\nContent-Length: 0\r\n\r\n"};
     for (int i = 0; !quit.load(); ++i) {
       const int s = status_of(talk(port, junk[i % junk.size()]));
@@ -134,7 +134,8 @@ TEST_F(DaemonHmiTest, AbuseCostsTheCycleNothingAndTheLogLittle) {
   // Ten samples of several hundred bytes at least (3 s at up to 20 a second).
   for (std::size_t i = 0; i < bytes.size(); ++i) EXPECT_GT(bytes[i], 5000u) << "client " << i;
   // A page still loads; the read-only daemon refused every action (no token file).
-  EXPECT_EQ(status_of(talk(port, "GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")), 200);
+  EXPECT_EQ(status_of(talk(port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n")),
+            200);
   for (const int fd : clients) ::close(fd);
   ::close(stalled);
   daemon.signal(SIGTERM);

@@ -403,6 +403,34 @@ TEST(HmiServerStart, ATakenPortIsOneClearError) {
   EXPECT_EQ(first.url(), "http://127.0.0.1:" + std::to_string(first.port()) + "/");
 }
 
+TEST_F(HmiServer, AForeignHostGetsNothingNotEvenTheWebSocket) {
+  // DNS rebinding: an attacker's name resolving to this PC, the browser's Origin matching it.
+  start();
+  const auto foreign = [&](const std::string& target) {
+    return talk(port_, "GET " + target + " HTTP/1.1\r\nHost: rebind.example:" +
+                           std::to_string(port_) + "\r\nConnection: close\r\n\r\n");
+  };
+  EXPECT_EQ(status_of(foreign("/")), 403);
+  EXPECT_EQ(status_of(foreign("/api/state")), 403);
+  const std::string upgrade =
+      "GET /ws HTTP/1.1\r\nHost: rebind.example\r\nUpgrade: websocket\r\nConnection: "
+      "Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: "
+      "13\r\nOrigin: http://rebind.example\r\n\r\n";
+  EXPECT_EQ(status_of(talk(port_, upgrade)), 403);
+  EXPECT_EQ(status_of(post(port_, "/api/action/stop", with_token())), 200) << "ours still work";
+}
+
+TEST_F(HmiServer, AllowedHostsNameTheServersNames) {
+  ServerOptions o = test_options();
+  o.allowed_hosts = {"cell-pc.example"};
+  start(o);
+  EXPECT_EQ(status_of(talk(port_,
+                           "GET / HTTP/1.1\r\nHost: cell-pc.example:8080\r\nConnection: "
+                           "close\r\n\r\n")),
+            200);
+  EXPECT_EQ(status_of(get(port_, "/")), 403) << "127.0.0.1 is not in the list given";
+}
+
 TEST(HmiNetwork, APageBeyondThisPcIsWarnedOfAndItsUrlCanBeOpened) {
   EXPECT_EQ(network_warning("127.0.0.1"), "");
   EXPECT_EQ(network_warning("127.0.0.2"), "");

@@ -1,6 +1,8 @@
 // The HMI's pure parts: access rules, the feed's bookkeeping, the JSON it streams.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 #include <sstream>
@@ -48,6 +50,25 @@ TEST(HmiAccess, SameOriginIsThisHostOverHttp) {
   EXPECT_FALSE(same_origin("http://127.0.0.1:8080.evil", "127.0.0.1:8080"));
   EXPECT_FALSE(same_origin("null", "127.0.0.1:8080"));
   EXPECT_FALSE(same_origin("http://", ""));
+}
+
+TEST(HmiAccess, OnlyOurOwnHostNamesAreServed) {
+  EXPECT_EQ(host_name_of("Cell-PC.local:8080"), "cell-pc.local");
+  EXPECT_EQ(host_name_of("cell-pc.local."), "cell-pc.local");
+  EXPECT_EQ(host_name_of("[::1]:8080"), "::1");
+  EXPECT_EQ(host_name_of("127.0.0.1"), "127.0.0.1");
+  const std::vector<std::string> allowed{"127.0.0.1", "localhost", "::1", "cell-pc"};
+  EXPECT_TRUE(host_allowed("127.0.0.1:8080", allowed));
+  EXPECT_TRUE(host_allowed("LOCALHOST:8080", allowed));
+  EXPECT_TRUE(host_allowed("[::1]:8080", allowed));
+  EXPECT_TRUE(host_allowed("cell-pc", allowed));
+  EXPECT_FALSE(host_allowed("rebind.example:8080", allowed));
+  EXPECT_FALSE(host_allowed("127.0.0.1.rebind.example", allowed));
+  EXPECT_FALSE(host_allowed("", allowed)) << "no Host: no name of ours";
+  const std::vector<std::string> defaults = default_allowed_hosts("0.0.0.0");
+  for (const char* name : {"0.0.0.0", "localhost", "127.0.0.1", "::1"}) {
+    EXPECT_NE(std::find(defaults.begin(), defaults.end(), name), defaults.end()) << name;
+  }
 }
 
 TEST(HmiAccess, RateLimitSlides) {

@@ -75,6 +75,8 @@ struct HmiConfig {
   std::string address = "127.0.0.1";  ///< an IP literal (IPv6 without brackets) or localhost
   int port = 8080;
   std::string token_file;  ///< "" = read-only page
+  /// The names a request's Host may give; empty: the server's own (hmi::ServerOptions).
+  std::vector<std::string> allowed_hosts;
   bool operator==(const HmiConfig&) const = default;
 };
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "contourd/hmi/feed.hpp"
 #include "contourd/hmi/settings_board.hpp"
@@ -30,7 +31,10 @@ struct ServerOptions {
   std::string address = "127.0.0.1";
   std::uint16_t port = 8080;  ///< 0: any free port (port() says which)
   std::string token;          ///< what actions must carry; "" = a read-only page
-  std::string version;        ///< shown on the page
+  /// The names a request's Host may give (hmi.allowed_hosts); empty: the listen address,
+  /// localhost, 127.0.0.1, ::1, this machine's host name and its interfaces' addresses.
+  std::vector<std::string> allowed_hosts;
+  std::string version;  ///< shown on the page
   bool dry_run = false;
   double period_ms = 150;
   /// How long an action waits for the cycle (or the signal thread) to confirm it.

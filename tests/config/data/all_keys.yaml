@@ -129,6 +129,7 @@ telemetry:
 hmi:
   listen: "[::1]:9090"
   token_file: /etc/contourd/hmi.token
+  allowed_hosts: [cell-pc, "::1"]
 safety:
   max_step_mm: 5
   max_rotation_step_deg: 1.5
