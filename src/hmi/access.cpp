@@ -79,6 +79,11 @@ bool same_origin(std::string_view origin, std::string_view host) {
          origin.substr(0, scheme.size()) == scheme && origin.substr(scheme.size()) == host;
 }
 
+bool RateLimit::would_allow(Clock::time_point now) {
+  while (!times_.empty() && now - times_.front() >= window_) times_.pop_front();
+  return static_cast<int>(times_.size()) < limit_;
+}
+
 bool RateLimit::allow(Clock::time_point now) {
   while (!times_.empty() && now - times_.front() >= window_) times_.pop_front();
   if (static_cast<int>(times_.size()) >= limit_) return false;

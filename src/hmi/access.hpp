@@ -39,6 +39,8 @@ class RateLimit {
  public:
   RateLimit(int limit, Clock::duration window) : limit_(limit), window_(window) {}
   bool allow(Clock::time_point now);
+  /// Whether allow() would let one more through now (counts nothing).
+  bool would_allow(Clock::time_point now);
 
  private:
   int limit_;

@@ -31,6 +31,12 @@ std::string peer_of(const tcp::socket& socket) {
   return e.address().to_string() + ":" + std::to_string(e.port());
 }
 
+std::string address_of(const tcp::socket& socket) {
+  boost::system::error_code ec;
+  const tcp::endpoint e = socket.remote_endpoint(ec);
+  return ec ? std::string("?") : e.address().to_string();
+}
+
 /// The path of a target, without its query.
 std::string_view path_of(std::string_view target) {
   return target.substr(0, target.find_first_of("?#"));
@@ -43,6 +49,7 @@ HttpSession::HttpSession(tcp::socket&& socket, Server::Impl& server, ConnectionS
       server_(server),
       slot_(std::move(slot)),
       peer_(peer_of(stream_.socket())),
+      peer_address_(address_of(stream_.socket())),
       buffer_(server.options.max_header_bytes + server.options.max_body_bytes),
       action_timer_(server.io) {}
 
@@ -172,8 +179,13 @@ void HttpSession::handle(Request&& req) {
 void HttpSession::act(const Request& req, std::string_view name) {
   const auto refuse = [&](http::status status, const std::string& why) {
     server_.counters.actions_refused++;
-    server_.log(spdlog::level::warn, "hmi: {}: action {} refused ({}): {}", peer_,
-                std::string(name).substr(0, 24), static_cast<unsigned>(status), why);
+    // At most one line a second: refusals come before any budget is spent (a read-only page,
+    // another site's posts), so the log must bound them itself.
+    if (server_.refused_action_log.allow(Clock::now())) {
+      server_.log(spdlog::level::warn, "hmi: {}: action {} refused ({}): {}{}", peer_,
+                  std::string(name).substr(0, 24), static_cast<unsigned>(status), why,
+                  server_.refused_action_log.suffix());
+    }
     send(reply(status, action_reply(false, why), json_type), !keep_alive_);
   };
   std::optional<Action> action;
@@ -184,28 +196,36 @@ void HttpSession::act(const Request& req, std::string_view name) {
     return send(reply(http::status::not_found, action_reply(false, "no such action"), json_type),
                 !keep_alive_);
   }
-  // Bounded before anything is checked or logged: a flood gets 429 and one line per 10 s.
-  if (!server_.action_rate.allow(Clock::now())) {
+  const auto throttle = [&](const char* why) {
     server_.counters.actions_refused++;
     if (server_.action_flood_log.allow(Clock::now())) {
-      server_.log(spdlog::level::warn, "hmi: {}: too many actions: refused (429){}", peer_,
+      server_.log(spdlog::level::warn, "hmi: {}: {}: refused (429){}", peer_, why,
                   server_.action_flood_log.suffix());
     }
-    return send(
-        reply(http::status::too_many_requests,
-              action_reply(false, "too many actions; try again in a few seconds"), json_type),
-        !keep_alive_);
-  }
+    send(reply(http::status::too_many_requests,
+               action_reply(false, "too many actions; try again in a few seconds"), json_type),
+         !keep_alive_);
+  };
   if (server_.options.token.empty()) {
     return refuse(http::status::forbidden, "read-only: no hmi.token_file configured");
   }
+  // Another site's page is refused before it can spend anyone's budget.
   if (!same_origin(req[http::field::origin], req[http::field::host])) {
     return refuse(http::status::forbidden, "cross-origin request");
   }
+  // Failed attempts have a budget of their own, per address: a guesser is held back without
+  // the token being compared, and nobody else's actions are.
+  const Clock::time_point now = Clock::now();
+  if (!server_.failed_attempts(peer_address_).would_allow(now)) {
+    return throttle("too many wrong tokens");
+  }
   const auto given = req.find(token_header);
   if (given == req.end() || !token_matches(given->value(), server_.options.token)) {
+    server_.failed_attempts(peer_address_).allow(now);
     return refuse(http::status::unauthorized, "token missing or wrong");
   }
+  // Actions themselves are bounded per client address too (a stuck script).
+  if (!server_.actions_of(peer_address_).allow(now)) return throttle("too many actions");
   const Sample& s = server_.refresh();
   if (*action == Action::reset) {
     if (s.records == 0) return refuse(http::status::conflict, "the cycle has not run yet");

@@ -21,8 +21,7 @@ Server::Impl::Impl(const ServerOptions& o, Feed& f, SettingsBoard& s, ActionTarg
       allowed_hosts(o.allowed_hosts.empty() ? default_allowed_hosts(o.address) : o.allowed_hosts),
       feed(f),
       settings(s),
-      actions(a),
-      action_rate(o.max_actions_per_10_s, std::chrono::seconds(10)) {}
+      actions(a) {}
 
 void Server::Impl::start_accepting() {
   acceptor.async_accept([this](boost::system::error_code ec, tcp::socket socket) {

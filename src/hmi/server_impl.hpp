@@ -7,6 +7,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -66,11 +67,28 @@ struct Server::Impl {
   Sample sample;
   std::uint64_t sample_sent = 0;        ///< records count of the last sample streamed
   std::uint64_t settings_sent = ~0ULL;  ///< version of the last settings streamed
-  RateLimit action_rate;
+  /// The budgets of one client address (bounded: beyond max_tracked_addresses the oldest
+  /// entry is forgotten).
+  RateLimit& failed_attempts(const std::string& address) {
+    return budget(failed_by_address, address, options.max_failed_actions_per_10_s);
+  }
+  RateLimit& actions_of(const std::string& address) {
+    return budget(actions_by_address, address, options.max_actions_per_10_s);
+  }
+  RateLimit& budget(std::map<std::string, RateLimit>& of, const std::string& address, int limit) {
+    auto found = of.find(address);
+    if (found != of.end()) return found->second;
+    if (of.size() >= max_tracked_addresses) of.erase(of.begin());
+    return of.emplace(address, RateLimit(limit, std::chrono::seconds(10))).first->second;
+  }
+  static constexpr std::size_t max_tracked_addresses = 1024;
+  std::map<std::string, RateLimit> failed_by_address;
+  std::map<std::string, RateLimit> actions_by_address;
   LogLimit bad_request_log{std::chrono::seconds(10)};
   LogLimit refused_connection_log{std::chrono::seconds(10)};
   LogLimit dropped_client_log{std::chrono::seconds(10)};
   LogLimit action_flood_log{std::chrono::seconds(10)};
+  LogLimit refused_action_log{std::chrono::seconds(1)};
   std::vector<std::weak_ptr<WsSession>> clients;
   net::io_context io{1};
   tcp::acceptor acceptor{io};

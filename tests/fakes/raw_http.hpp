@@ -13,10 +13,21 @@
 namespace contourd::fakes {
 
 /// A connected socket to 127.0.0.1:port (-1 on failure); receive_buffer > 0 sets SO_RCVBUF first.
-inline int connect_to(std::uint16_t port, int receive_buffer = 0) {
+/// `from`: the loopback source address to connect from ("" = the kernel's choice): another
+/// client address on the same machine.
+inline int connect_to(std::uint16_t port, int receive_buffer = 0, const char* from = "") {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   if (receive_buffer > 0) {
     ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
+  }
+  if (from[0] != '\0') {
+    sockaddr_in source{};
+    source.sin_family = AF_INET;
+    if (::inet_pton(AF_INET, from, &source.sin_addr) != 1 ||
+        ::bind(fd, reinterpret_cast<sockaddr*>(&source), sizeof source) != 0) {
+      ::close(fd);
+      return -1;
+    }
   }
   timeval tv{10, 0};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);

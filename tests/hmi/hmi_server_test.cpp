@@ -276,11 +276,36 @@ TEST_F(HmiServer, GuessingTheTokenIsRateLimitedAndLoggedBoundedly) {
     refused += s == 401;
     throttled += s == 429;
   }
-  EXPECT_EQ(refused, 20);  // max_actions_per_10_s
-  EXPECT_EQ(throttled, 40);
+  EXPECT_EQ(refused, 5);  // max_failed_actions_per_10_s: then the token is not even compared
+  EXPECT_EQ(throttled, 55);
   // One line per refused guess, one for the flood.
-  EXPECT_LE(counters().log_lines.load() - lines_before, 21u);
+  EXPECT_LE(counters().log_lines.load() - lines_before, 6u);
   EXPECT_EQ(feed_.latest().last.state, State::running);  // no guess stopped anything
+}
+
+TEST_F(HmiServer, NeitherCrossSitePostsNorAGuesserSpendTheOperatorsBudget) {
+  // A page elsewhere posting without a token, and a guesser on another address (127.0.0.2):
+  // the operator on 127.0.0.1 still gets every Stop.
+  start();
+  for (int i = 0; i < 40; ++i) {
+    EXPECT_EQ(status_of(post(port_, "/api/action/stop", "Origin: http://evil.example\r\n")), 403);
+  }
+  for (int i = 0; i < 20; ++i) {
+    const int from_elsewhere = fakes::connect_to(port_, 0, "127.0.0.2");
+    ASSERT_GE(from_elsewhere, 0);
+    const std::string guess =
+        "POST /api/action/stop HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_) +
+        "\r\nConnection: close\r\nContent-Length: 0\r\n" + with_token("guess") + "\r\n";
+    ::send(from_elsewhere, guess.data(), guess.size(), MSG_NOSIGNAL);
+    char c;
+    while (::recv(from_elsewhere, &c, 1, 0) > 0) {
+    }
+    ::close(from_elsewhere);
+  }
+  for (int i = 0; i < 5; ++i) {
+    const std::string reply = post(port_, "/api/action/stop", with_token());
+    EXPECT_EQ(status_of(reply), 200) << reply;
+  }
 }
 
 TEST_F(HmiServer, FiftyClientsAtOnceAllGetTheStream) {

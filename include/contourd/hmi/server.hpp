@@ -46,7 +46,8 @@ struct ServerOptions {
   double sample_rate_hz = 20;              ///< the WebSocket's telemetry at most this often
   std::size_t client_queue_messages = 32;  ///< a client this far behind is dropped
   int client_send_buffer_bytes = 65536;    ///< SO_SNDBUF of a WebSocket: bounds the kernel's part
-  int max_actions_per_10_s = 20;           ///< beyond: 429, across all clients
+  int max_actions_per_10_s = 20;           ///< per client address, authenticated: beyond, 429
+  int max_failed_actions_per_10_s = 5;     ///< wrong or missing tokens per address: beyond, 429
 };
 
 /// Counted on the HMI thread, readable anywhere (tests, the stop line).
