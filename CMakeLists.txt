@@ -64,6 +64,21 @@ if(CONTOURD_SANITIZE)
   endif()
 endif()
 
+# Debian's hardening (dpkg-buildflags with hardening=+all): contourd parses network input, so
+# every binary is built with a strong stack protector, FORTIFY_SOURCE=2 (optimized builds: it
+# needs -O), format-string checks, as a position-independent executable, with full RELRO and
+# BIND_NOW. Off with the sanitizers and the fuzzers, which bring their own instrumentation.
+option(CONTOURD_HARDENING "Debian's hardening flags (stack protector, FORTIFY, PIE, RELRO, BIND_NOW)"
+       ON)
+if(CONTOURD_HARDENING AND NOT CONTOURD_SANITIZE AND NOT CONTOURD_FUZZ)
+  add_compile_options(-fstack-protector-strong -Wformat -Werror=format-security
+                      $<$<NOT:$<CONFIG:Debug>>:-D_FORTIFY_SOURCE=2>)
+  include(CheckPIESupported)
+  check_pie_supported()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_link_options(-Wl,-z,relro -Wl,-z,now)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(SDL2 REQUIRED)

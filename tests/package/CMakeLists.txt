@@ -16,5 +16,12 @@ add_test(NAME package.unit
 add_test(NAME package.deb
   COMMAND /usr/bin/python3 ${package_tests}/deb_test.py ${CMAKE_CPACK_COMMAND} ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR})
-set_tests_properties(package.install package.unit package.deb PROPERTIES
+if(CONTOURD_HARDENING AND NOT CONTOURD_SANITIZE AND NOT CONTOURD_FUZZ)
+  set(hardened 1)
+else()
+  set(hardened 0)
+endif()
+add_test(NAME package.hardening
+  COMMAND /usr/bin/python3 ${package_tests}/hardening_test.py ${CMAKE_BINARY_DIR} ${hardened})
+set_tests_properties(package.install package.unit package.deb package.hardening PROPERTIES
   LABELS package SKIP_RETURN_CODE 77 TIMEOUT 120 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
