@@ -66,16 +66,15 @@ endif()
 
 # Debian's hardening (dpkg-buildflags with hardening=+all): contourd parses network input, so
 # every binary is built with a strong stack protector, FORTIFY_SOURCE=2 (optimized builds: it
-# needs -O), format-string checks, as a position-independent executable, with full RELRO and
-# BIND_NOW. Off with the sanitizers and the fuzzers, which bring their own instrumentation.
+# needs -O), format-string checks, full RELRO and BIND_NOW, as a position-independent
+# executable. Off with the sanitizers and the fuzzers, which bring their own instrumentation.
 option(CONTOURD_HARDENING "Debian's hardening flags (stack protector, FORTIFY, PIE, RELRO, BIND_NOW)"
        ON)
 if(CONTOURD_HARDENING AND NOT CONTOURD_SANITIZE AND NOT CONTOURD_FUZZ)
   add_compile_options(-fstack-protector-strong -Wformat -Werror=format-security
                       $<$<NOT:$<CONFIG:Debug>>:-D_FORTIFY_SOURCE=2>)
-  include(CheckPIESupported)
-  check_pie_supported()
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # PIE is Debian's compilers' default (-fPIE -pie); CMAKE_POSITION_INDEPENDENT_CODE would build
+  # the static libraries -fPIC instead, and their thread-locals would go through ld.so.
   add_link_options(-Wl,-z,relro -Wl,-z,now)
 endif()
 
