@@ -259,7 +259,8 @@ TEST(EgmRobotLink, ALostTrackHoldsTheRobotWhereItStandsInAnyState) {
   ASSERT_EQ(r.link->condition(), RobotCondition::tracking_lost);
   ASSERT_EQ(r.link->send(r.motion(0, 5, 0)), SendStatus::sent);
   ASSERT_TRUE(r.robot.wait_for_replies(7, 2000ms));
-  const auto& held = r.robot.replies().back().message.planned().cartesian().pos();
+  const abb::egm::EgmSensor last = r.robot.replies().back().message;  // replies() is a copy
+  const auto& held = last.planned().cartesian().pos();
   EXPECT_NEAR(held.x(), 800.0, 1e-9);
   EXPECT_NEAR(held.y(), 0.0, 1e-9);
   EXPECT_NEAR(held.z(), 1000.0, 1e-9);
