@@ -109,22 +109,35 @@ control:
                                  # predicts ahead), mm; 5 to window_mm. default: 20
     max_samples: 16              # ... over at most this many of the newest contacts; 1 to 64.
                                  # default: 16
-    cubic_span_mm: 0.0           # A cubic profile once the contacts span this much, mm; 0 =
+    cubic_span_mm: 30.0          # A cubic profile once the contacts span this much, mm; 0 =
                                  # quadratic always. default: 0
-    horizon_start_mm: 50.0       # The blind horizon (how far beyond the newest contact a
-                                 # command may execute) after a reset, mm. default: 50
+    horizon_start_mm: 72.0       # The blind horizon (how far beyond the newest contact a
+                                 # command may execute) after a reset, mm. It grows only once the
+                                 # surface has turned: a flat lead-in is no licence. default: 50
     horizon_min_mm: 10.0         # Its least, mm; more than 0. default: 10
     horizon_max_mm: 150.0        # Its most, mm; more than horizon_min_mm. default: 150
     horizon_growth_mm_s: 13.0    # Its growth while the measured errors stay free, mm/s; 0 or
                                  # more. default: 10
-    max_turn_deg: 9.0            # The normal may turn at most this much over it, at the fitted
-                                 # curvature or the sharpest seen since the start, deg; more than
-                                 # 0, up to 45. default: 10
-    measured_free_scale: 1.5     # Measured errors up to this many times motion.*_max do not
+    max_turn_deg: 9.0            # The normal may turn at most this much over it, at the turn
+                                 # rate at the newest contact or the sharpest seen lately, deg;
+                                 # more than 0, at most (1 - end_stop_margin) x
+                                 # tool_joint_range_deg. default: 10
+    max_change_error_deg: 6.0    # ... and a turn rate changing as fast as the fastest change seen
+                                 # lately may leave the extrapolated normal at most this far off
+                                 # over the distance in flight, deg; the same bounds. default: 6
+    measured_free_scale: 1.2     # Measured errors up to this many times motion.*_max do not
                                  # slow the tool; 0 to 10, less than measured_stop_scale.
                                  # default: 1.5
-    measured_stop_scale: 2.3     # At this many times motion.*_max it stands still; 0 to 10.
+    measured_stop_scale: 2.0     # At this many times motion.*_max it stands still; 0 to 10.
                                  # default: 2.3
+    tool_stroke_mm: 8.0          # The compliant tool's end stops: the shaft travels this far
+                                 # either side of mid stroke, mm; more than 0, up to 100.
+                                 # default: 8
+    tool_joint_range_deg: 12.0   # ... each plate joint this far either side of square, deg; more
+                                 # than 0, up to 90. default: 12
+    end_stop_margin: 0.15        # A reading within this share of a range from its end stop is
+                                 # no surface sample: the paper's law takes over at once, for one
+                                 # lag after the last such reading; 0 to 0.5. default: 0.15
 
 motion:
   mode: shared               # REQUIRED. shared | traded | programmed | manual (paper 3.1).

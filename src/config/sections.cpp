@@ -156,11 +156,10 @@ struct Setpoints {
   Reference dz, theta_x, theta_y;
 };
 
-/// control.prediction (the predictive mode); returns the `enabled` field, for the checks across
-/// sections.
-Field read_prediction(MapReader& control, control::PredictionParams& p) {
+/// control.prediction (the predictive mode).
+void read_prediction(MapReader& control, control::PredictionParams& p) {
   MapReader m = control.child("prediction", Need::optional);
-  Field enabled = m.flag("enabled", p.enabled, Need::optional);
+  m.flag("enabled", p.enabled, Need::optional);
   // lag_s counts only with lag_source configured, servo_lag_s only with robot (the documented
   // file names both; config/contourd.yaml says which applies when).
   m.choice("lag_source", p.lag_source, Need::optional, lag_source_choices);
@@ -195,7 +194,29 @@ Field read_prediction(MapReader& control, control::PredictionParams& p) {
                             "horizon_max_mm)");
   }
   m.number("horizon_growth_mm_s", p.horizon_growth_mm_s, Need::optional, at_least(0.0, "mm/s"));
-  m.number("max_turn_deg", p.max_turn_deg, Need::optional, above_up_to(0.0, 45.0, "deg"));
+  const Field max_turn =
+      m.number("max_turn_deg", p.max_turn_deg, Need::optional, above_up_to(0.0, 45.0, "deg"));
+  const Field max_change = m.number("max_change_error_deg", p.max_change_error_deg, Need::optional,
+                                    above_up_to(0.0, 45.0, "deg"));
+  m.number("tool_stroke_mm", p.tool_stroke_mm, Need::optional, above_up_to(0.0, 100.0, "mm"));
+  const Field joint_range = m.number("tool_joint_range_deg", p.tool_joint_range_deg, Need::optional,
+                                     above_up_to(0.0, 90.0, "deg"));
+  const Field margin =
+      m.number("end_stop_margin", p.end_stop_margin, Need::optional, between(0.0, 0.5));
+  // The normal's turns the speed bounds allow must fit within the joints short of their end stops.
+  if (joint_range.valid && margin.valid) {
+    const double usable_deg = (1.0 - p.end_stop_margin) * p.tool_joint_range_deg;
+    const auto check_within = [&](const Field& f, double value) {
+      if (f.valid && value > usable_deg) {
+        m.diagnostics().add(f.mark, f.path,
+                            value_text(f, value) + " must not exceed the joints' range short of " +
+                                "their end stops, (1 - end_stop_margin) x tool_joint_range_deg = " +
+                                format_number(usable_deg) + " deg");
+      }
+    };
+    check_within(max_turn, p.max_turn_deg);
+    check_within(max_change, p.max_change_error_deg);
+  }
   const Field free =
       m.number("measured_free_scale", p.measured_free_scale, Need::optional, between(0.0, 10.0));
   const Field stop =
@@ -203,17 +224,15 @@ Field read_prediction(MapReader& control, control::PredictionParams& p) {
   require_less(m.diagnostics(), free, p.measured_free_scale,
                Reference{p.measured_stop_scale, stop});
   m.finish();
-  return enabled;
 }
 
-Setpoints read_control(MapReader& top, control::AxisGains& g, control::PredictionParams& p,
-                       Field& prediction_enabled) {
+Setpoints read_control(MapReader& top, control::AxisGains& g, control::PredictionParams& p) {
   MapReader m = top.child("control", Need::required);
   Setpoints s;
   s.dz = read_pid(m, "dz", "mm", g.dz);
   s.theta_x = read_pid(m, "theta_x", "deg", g.theta_x);
   s.theta_y = read_pid(m, "theta_y", "deg", g.theta_y);
-  prediction_enabled = read_prediction(m, p);
+  read_prediction(m, p);
   m.finish();
   return s;
 }
@@ -708,8 +727,7 @@ Reference read_test_signal(MapReader& top, TestSignalConfig& t) {
 
 void read_config(MapReader& top, Config& out) {
   const Reference period = read_cycle(top, out.cycle);
-  Field prediction_enabled;
-  const Setpoints setpoints = read_control(top, out.control, out.prediction, prediction_enabled);
+  const Setpoints setpoints = read_control(top, out.control, out.prediction);
   read_motion(top, out.motion);
   read_joystick(top, out.joystick);
   const SensorRanges ranges = read_sensors(top, out.sensors);
@@ -724,13 +742,6 @@ void read_config(MapReader& top, Config& out) {
   top.finish();
 
   Diagnostics& diag = top.diagnostics();
-  // The predictor reads the socket module's commanded targets; EGM's feedback is another model.
-  if (prediction_enabled.valid && out.prediction.enabled &&
-      out.robot.interface == RobotInterface::egm) {
-    diag.add(prediction_enabled.mark, prediction_enabled.path,
-             "true needs robot.interface: socket (the predictor follows the RAPID module's "
-             "commanded targets; with egm set it to false)");
-  }
   // Without the robot's syncs the cycle has no robot clock to measure the elapsed time by.
   if (elapsed_clock.valid && out.safety.elapsed_clock == safety::ElapsedClock::robot &&
       out.sync.source != SyncSource::robot) {

@@ -6,6 +6,9 @@
 namespace contourd::control {
 namespace {
 constexpr double time_rounding_s = 1e-9;  ///< a lag of whole cycles ends on its last cycle
+/// The horizon grows only once the surface has turned at least this much per mm (above the
+/// normals' noise, 0.2 deg over 20 mm): a flat lead-in is no licence to race into a bump.
+constexpr double min_turn_to_grow_deg_per_mm = 0.03;
 }  // namespace
 
 double BlindHorizon::update(const HorizonInput& in, double dt_s) {
@@ -18,18 +21,18 @@ double BlindHorizon::update(const HorizonInput& in, double dt_s) {
     const double shrunk = std::isfinite(in.error_ratio) ? event_ahead_mm_ / in.error_ratio : 0.0;
     allowed_mm_ = std::min(allowed_mm_, shrunk);
   } else {
-    allowed_mm_ += params_.horizon_growth_mm_s * dt_s;
+    // Free errors on a surface that has not turned prove nothing about one that will.
+    if (in.seen_deg_per_mm >= min_turn_to_grow_deg_per_mm) {
+      allowed_mm_ += params_.horizon_growth_mm_s * dt_s;
+    }
   }
   allowed_mm_ = std::clamp(allowed_mm_, params_.horizon_min_mm, params_.horizon_max_mm);
-  if (std::isfinite(in.seen_deg_per_mm)) {
-    turn_seen_deg_per_mm_ = std::max(turn_seen_deg_per_mm_, in.seen_deg_per_mm);
-  }
+  turn_seen_deg_per_mm_ = std::isfinite(in.seen_deg_per_mm) ? in.seen_deg_per_mm : 0.0;
   const double turn =
       std::max(turn_seen_deg_per_mm_, std::isfinite(in.turn_deg_per_mm) ? in.turn_deg_per_mm : 0.0);
-  if (turn > 0.0) {
-    return std::max(params_.horizon_min_mm, std::min(allowed_mm_, params_.max_turn_deg / turn));
-  }
-  return allowed_mm_;
+  double allowed = allowed_mm_;
+  if (turn > 0.0) allowed = std::min(allowed, params_.max_turn_deg / turn);
+  return std::max(params_.horizon_min_mm, allowed);
 }
 
 }  // namespace contourd::control

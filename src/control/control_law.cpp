@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "contourd/control/joystick_vector.hpp"
 #include "contourd/control/motion_priority.hpp"
@@ -198,7 +199,15 @@ double ControlLaw::predictive_step(const ControlInput& in, double speed_mm_s, do
   const double allowed_mm = horizon_.update(h, period_s_);
   const double blind_mm = speed_mm_s * (p.lag_s + period_s_);
   const double s_horizon = blind_mm > allowed_mm ? allowed_mm / blind_mm : 1.0;
-  return s_predicted * s_horizon * s_measured;
+  // 4. A curvature changing as fast as the fastest change seen lately leaves the extrapolated
+  //    normal change d^2 / 2 off after d: the distance in flight within max_change_error_deg
+  //    (a factor of its own: where both this and the horizon bind, both slow).
+  const double change = rad_to_deg(p.curvature_change_per_mm2);
+  const double change_mm =
+      change > 0.0 ? std::max(pp.horizon_min_mm, std::sqrt(2.0 * pp.max_change_error_deg / change))
+                   : std::numeric_limits<double>::infinity();
+  const double s_change = blind_mm > change_mm ? change_mm / blind_mm : 1.0;
+  return s_predicted * s_horizon * s_measured * s_change;
 }
 
 const char* to_string(Authority a) { return a == Authority::computer ? "computer" : "operator"; }

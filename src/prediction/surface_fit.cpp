@@ -41,7 +41,8 @@ void SurfaceFit::add(const SurfaceSample& sample) {
 }
 
 SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
-                                      double ahead_mm, double window_mm) const {
+                                      double ahead_mm, double window_mm,
+                                      double curve_ahead_mm) const {
   SurfacePrediction out;
   out.samples = count_;
   if (std::abs(travel.norm() - 1.0) > direction_tolerance ||
@@ -118,14 +119,27 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
   }
   for (int k = order + 1; k <= 3; ++k) ata(k, k) = 1.0;  // unused terms: 0, not singular
   const Vec4 x = ata.ldlt().solve(atb);
-  const auto height = [&](double s) {
+  const auto fitted_height = [&](double s) {
     const double u = s / scale;
     return x(0) + u * (x(1) + u * (x(2) + u * x(3)));
   };
-  const auto slope = [&](double s) {
+  const auto fitted_slope = [&](double s) {
     const double u = s / scale;
     return (x(1) + u * (2.0 * x(2) + u * 3.0 * x(3))) / scale;
   };
+  // Anchored: from the newest sample on, its own height and slope plus the fit's change.
+  const SurfaceSample& newest = at(count_ - 1);
+  const Vec3 newest_rel = newest.point_mm - from_mm;
+  const double newest_s = newest_rel.dot(travel);
+  const double n_up = newest.normal.dot(up);
+  const bool anchored = limits_.anchor_newest && n_up > min_normal_up;
+  const double dh = anchored ? newest_rel.dot(up) - fitted_height(newest_s) : 0.0;
+  const double dslope = anchored ? -newest.normal.dot(travel) / n_up - fitted_slope(newest_s) : 0.0;
+  const auto height = [&](double s) {
+    const double beyond = std::max(0.0, s - newest_s);
+    return fitted_height(s) + (s >= newest_s ? dh + dslope * beyond : 0.0);
+  };
+  const auto slope = [&](double s) { return fitted_slope(s) + (s >= newest_s ? dslope : 0.0); };
   // Quality on the samples themselves.
   double residual_sq = 0.0, normal_error_sq = 0.0;
   for (std::size_t i = first; i < count_; ++i) {
@@ -146,8 +160,15 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
       n > 0.0 ? std::sqrt(residual_sq / n) : std::numeric_limits<double>::infinity();
   out.rms_normal_error_deg = n > 0.0 ? rad_to_deg(std::sqrt(normal_error_sq / n))
                                      : std::numeric_limits<double>::infinity();
-  out.height_mm = height(ahead_mm);
-  out.slope = slope(ahead_mm);
+  // Beyond curve_ahead_mm past the newest sample the profile goes on along its tangent.
+  const double s_curve = s_max + std::max(0.0, curve_ahead_mm);
+  if (ahead_mm > s_curve) {
+    out.slope = slope(s_curve);
+    out.height_mm = height(s_curve) + out.slope * (ahead_mm - s_curve);
+  } else {
+    out.height_mm = height(ahead_mm);
+    out.slope = slope(ahead_mm);
+  }
   // Curvature of the profile, the larger of its values at the newest sample and ahead.
   const auto curvature = [&](double s) {
     const double u = s / scale;
@@ -156,7 +177,13 @@ SurfacePrediction SurfaceFit::predict(const Vec3& from_mm, const Vec3& travel, c
     return std::abs(h2) / std::pow(1.0 + h1 * h1, 1.5);
   };
   out.curvature_newest_per_mm = curvature(s_max);
-  out.curvature_per_mm = std::max(out.curvature_newest_per_mm, curvature(ahead_mm));
+  out.curvature_per_mm =
+      std::max(out.curvature_newest_per_mm, curvature(std::min(ahead_mm, s_curve)));
+  {
+    const double u = s_max / scale, h1 = slope(s_max);
+    out.curvature_newest_signed_per_mm =
+        (2.0 * x(2) + 6.0 * x(3) * u) / (scale * scale) / std::pow(1.0 + h1 * h1, 1.5);
+  }
   out.point_mm = from_mm + ahead_mm * travel + out.height_mm * up;
   // The normal of h(s) along the travel, tilted across it as the samples are on average.
   const Vec3 along = (up - out.slope * travel).normalized();

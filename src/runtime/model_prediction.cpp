@@ -5,7 +5,10 @@
 namespace contourd::runtime {
 
 ModelPrediction::ModelPrediction(const config::Config& cfg)
-    : predictor_(cfg.prediction),
+    : predictor_(cfg.prediction, cfg.robot.interface == config::RobotInterface::egm
+                                     ? prediction::StatusPoses::egm_feedback
+                                     : prediction::StatusPoses::socket_targets),
+      egm_(cfg.robot.interface == config::RobotInterface::egm),
       robot_clock_(cfg.sync.source == config::SyncSource::robot),
       delay_ns_(util::seconds_to_ns(cfg.cycle.sync_delay_s)),
       period_s_(cfg.cycle.period_s) {}
@@ -25,6 +28,13 @@ void ModelPrediction::observe_status(const io::RobotLink& link, util::Nanos run_
   predictor_.robot_target(
       st.frame.seq, control::Vec3(st.frame.x_mm, st.frame.y_mm, st.frame.z_mm),
       control::from_euler_zyx_deg(st.frame.ez_deg, st.frame.ey_deg, st.frame.ex_deg), t_s);
+  // EGM: the measured pose is where the tool is, now: the path frame, servo lag and all.
+  if (egm_) {
+    predictor_.robot_path(
+        st.frame.seq, control::Vec3(st.frame.x_mm, st.frame.y_mm, st.frame.z_mm),
+        control::from_euler_zyx_deg(st.frame.ez_deg, st.frame.ey_deg, st.frame.ex_deg), t_s);
+    return;
+  }
   // Protocol v1.1: where the planner was as the status went out (read just before it was sent,
   // so the status's arrival times it too): one measurement of the robot's lag.
   if (st.has_path) {

@@ -35,6 +35,7 @@ class ModelPrediction final : public PredictiveMode {
   }
 
   prediction::ToolPredictor predictor_;
+  bool egm_;              ///< robot.interface: egm (statuses are measured poses)
   bool robot_clock_;      ///< sync.source: robot
   util::Nanos delay_ns_;  ///< cycle.sync_delay_s
   double period_s_;

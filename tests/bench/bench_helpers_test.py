@@ -335,9 +335,9 @@ class PredictionSideBySideTest(unittest.TestCase):
         self.assertIn("| fast | 250 mm/s (mean 145.7 mm/s) | 250 mm/s (mean 228.3 mm/s) |", text)
         self.assertNotIn("| egm |", text)  # no predictive run of it: no pair
 
-    def test_the_sweep_runs_both_modes_with_each_socket_timing(self):
+    def test_the_sweep_runs_both_modes_on_each_interface_and_timing(self):
         names = [n for n, _, _ in sweep.SWEEPS]
-        for timing in ("paper", "fast"):
+        for timing in ("paper", "fast", "egm"):
             self.assertIn(timing, names)
             self.assertIn(timing + ", prediction", names)
         for name, _, sets in sweep.SWEEPS:

@@ -69,6 +69,14 @@ add_test(NAME cell.predictive_experiments
 set_tests_properties(cell.predictive_experiments PROPERTIES TIMEOUT 600)
 contourd_slow(cell.predictive_experiments)
 
+# The predictive mode never worse than the paper's law: four made surfaces at 75 and 100 mm/s over
+# seeds 1-5, each beside the paper's law, and the egm preset at 250 mm/s.
+add_test(NAME cell.predictive_surfaces
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/predictive_surfaces_test.py
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(cell.predictive_surfaces PROPERTIES TIMEOUT 900)
+contourd_slow(cell.predictive_surfaces)
+
 # The paper's traverse at 100, 50 and 25 % speed override: no watchdog stop, no daemon fault, and
 # the robot's lag in the daemon's telemetry growing with 100 / override.
 add_test(NAME cell.speed_override

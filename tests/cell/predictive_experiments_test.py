@@ -5,15 +5,14 @@ move-time variation unless said otherwise (src/control/README.md gives the figur
 
 - the paper's object at a set 75 mm/s: contact, range and flatness kept at every physics step, no
   fault, a mean speed of at least 60 mm/s (the paper's law: about a third of the set speed);
-- at a set 100 mm/s: kept too, and more than twice the paper's law's mean speed; a mean of at
-  least 80 mm/s on the scenario's own seed. On every seed it is not met yet: that check is an
-  expected failure, which turns into a failure the day it passes (then make it a plain check);
+- at a set 100 mm/s: kept too, more than twice the paper's law's mean speed, and a mean of at
+  least 80 mm/s;
 - the fast preset (20 ms) at the 250 mm/s cap: kept, a mean of at least 0.9 x the set speed;
 - the two-wave object at 75 mm/s, where the paper's law leaves the range at the crests: in
   contact, flat on the surface at least 99 % of the physics steps, in range longer than the
   paper's law, and slowed well below the set speed (the blind horizon, which remembers the
-  sharpest curvature it has seen); in range at least 99 % of the steps on the scenario's own seed
-  (on every seed: an expected failure, as above). Its control, the paper's law at a crawl
+  sharpest curvature it has seen), in range at least 99 % of the steps. Its control, the paper's
+  law at a crawl
   (10 mm/s): kept, the plate within 1 deg of the surface normal under it;
 - the speed sweep on the paper's object with the paper's timing: every set speed from 25 to
   200 mm/s kept (contact, range, flatness, the far end reached, no fault);
@@ -100,16 +99,11 @@ class PredictiveDynamicTests(unittest.TestCase):
             with self.subTest(seed=seed):
                 self.check_100_mm_s(seed)
 
-    def test_100_mm_s_holds_at_least_80_mm_s_on_its_own_seed(self):
-        self.check_100_mm_s(None, 80.0)
-
-    @unittest.expectedFailure
     def test_100_mm_s_holds_at_least_80_mm_s_on_every_seed(self):
-        # A goal not met yet (the mode's horizon at the start of the traverse, on some seeds):
-        # an unexpected success fails the suite, so that this becomes a plain check.
         for seed in SEEDS:
-            s, _ = run("dynamic-100-predictive", seed=seed)
-            self.assertGreaterEqual(s["mean_speed_mm_s"], 80.0, f"seed {seed}")
+            with self.subTest(seed=seed):
+                s, _ = run("dynamic-100-predictive", seed=seed)
+                self.assertGreaterEqual(s["mean_speed_mm_s"], 80.0)
 
     def test_the_fast_preset_holds_nine_tenths_of_the_cap(self):
         for seed in SEEDS:
@@ -149,16 +143,11 @@ class PredictiveDynamicTests(unittest.TestCase):
             with self.subTest(seed=seed):
                 self.check_two_wave(seed)
 
-    def test_the_two_wave_object_stays_in_range_99_percent_on_its_own_seed(self):
-        self.check_two_wave(None, 0.99)
-
-    @unittest.expectedFailure
     def test_the_two_wave_object_stays_in_range_99_percent_on_every_seed(self):
-        # Not met yet on every seed (the first crest, before the mode has seen its curvature):
-        # an unexpected success fails the suite, so that this becomes a plain check.
         for seed in SEEDS:
-            s, _ = run("stress-wave250-75-predictive", seed=seed)
-            self.assertGreaterEqual(s["within_range_fraction"], 0.99, f"seed {seed}")
+            with self.subTest(seed=seed):
+                s, _ = run("stress-wave250-75-predictive", seed=seed)
+                self.assertGreaterEqual(s["within_range_fraction"], 0.99)
 
     def test_the_two_wave_crawl_keeps_the_plate_within_1_degree(self):
         # The control row: the paper's law at 10 mm/s follows the crests, and the plate stands

@@ -198,7 +198,7 @@ TEST(ConfigLoaderErrors, EveryMapRejectsUnknownKeys) {
   };
   EXPECT_EQ(paths, expected);
   EXPECT_EQ(bad.error().all[8].str(),
-            "t.yaml:71:5: motion.traded.zz: unknown key; allowed keys: take_over_below, "
+            "t.yaml:75:5: motion.traded.zz: unknown key; allowed keys: take_over_below, "
             "hand_back_above");
 }
 
@@ -366,13 +366,13 @@ TEST(ConfigLoaderErrors, CrossFieldPrediction) {
   EXPECT_EQ(errors_of(scales),
             "t.yaml:7:37: control.prediction.measured_free_scale: 2.5 must be less than "
             "control.prediction.measured_stop_scale (2.3, the default)");
-  std::string egm = minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
-                                 "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"
-                                 "  prediction: {enabled: true}\n");
-  egm.replace(egm.find("host: 127.0.0.1"), 15, "host: 127.0.0.1\n  interface: egm");
-  EXPECT_EQ(errors_of(egm),
-            "t.yaml:7:25: control.prediction.enabled: true needs robot.interface: socket (the "
-            "predictor follows the RAPID module's commanded targets; with egm set it to false)");
+  const std::string turn =
+      minimal_with("  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n",
+                   "  theta_y: {P: 0.25, I: 0, D: 0, output_limit_deg: 2}\n"
+                   "  prediction: {max_turn_deg: 11, tool_joint_range_deg: 12}\n");
+  EXPECT_EQ(errors_of(turn),
+            "t.yaml:7:30: control.prediction.max_turn_deg: 11 must not exceed the joints' range "
+            "short of their end stops, (1 - end_stop_margin) x tool_joint_range_deg = 10.2 deg");
 }
 
 TEST(ConfigLoaderErrors, TheRobotsClockAloneNeedsTheRobotsSyncs) {

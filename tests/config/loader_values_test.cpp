@@ -117,7 +117,7 @@ TEST(ConfigLoaderValues, ShippedConfigNamesEveryKey) {
   collect_keys(YAML::LoadFile(all_keys_path), "", all);
   EXPECT_EQ(shipped, all);
   // 13 sections, 3 subsections (control.prediction, robot.egm, hmi.tls) and 137 keys
-  EXPECT_EQ(all.size(), 153u);
+  EXPECT_EQ(all.size(), 157u);
 }
 
 TEST(ConfigLoaderValues, PredictionIsOffUnlessEnabled) {
@@ -183,6 +183,10 @@ TEST(ConfigLoaderValues, EveryKeyReachesItsField) {
   EXPECT_DOUBLE_EQ(pr.max_turn_deg, 9.0);
   EXPECT_DOUBLE_EQ(pr.measured_free_scale, 1.4);
   EXPECT_DOUBLE_EQ(pr.measured_stop_scale, 2.2);
+  EXPECT_DOUBLE_EQ(pr.max_change_error_deg, 5.0);
+  EXPECT_DOUBLE_EQ(pr.tool_stroke_mm, 9.0);
+  EXPECT_DOUBLE_EQ(pr.tool_joint_range_deg, 14.0);
+  EXPECT_DOUBLE_EQ(pr.end_stop_margin, 0.2);
 
   const control::MotionParams& m = c.motion;
   EXPECT_EQ(m.mode, Mode::traded);

@@ -30,12 +30,21 @@ HorizonInput input(double ratio, double ahead_mm, double turn = 0.0, double seen
   return in;
 }
 
-TEST(BlindHorizon, GrowsWhileTheErrorsStayFree) {
+TEST(BlindHorizon, GrowsWhileTheErrorsStayFreeOnASurfaceThatHasTurned) {
   BlindHorizon h(params());
   EXPECT_DOUBLE_EQ(h.allowed_mm(), 50.0);
-  EXPECT_DOUBLE_EQ(h.update(input(0.5, 40.0), 0.5), 60.0);  // + 20 mm/s * 0.5 s
-  for (int i = 0; i < 10; ++i) h.update(input(0.9, 40.0), 1.0);
+  // 0.05 deg/mm seen (above the 0.03 that proves anything): + 20 mm/s * 0.5 s, within 8 / 0.05.
+  EXPECT_DOUBLE_EQ(h.update(input(0.5, 40.0, 0.0, 0.05), 0.5), 60.0);
+  for (int i = 0; i < 10; ++i) h.update(input(0.9, 40.0, 0.0, 0.05), 1.0);
   EXPECT_DOUBLE_EQ(h.allowed_mm(), 100.0);  // the most
+}
+
+TEST(BlindHorizon, AFlatLeadInIsNoLicence) {
+  // Free errors on a surface that has not turned (below 0.03 deg/mm) say nothing about the bump
+  // after it: the horizon stays where it started.
+  BlindHorizon h(params());
+  for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(h.update(input(0.1, 40.0, 0.0, 0.02), 1.0), 50.0);
+  EXPECT_DOUBLE_EQ(h.update(input(0.1, 40.0, 0.0, 0.03), 1.0), 70.0);  // it has turned now
 }
 
 TEST(BlindHorizon, AnErrorBeyondItsFreeLevelShrinksItToTheDistanceAheadOverTheRatio) {
@@ -67,16 +76,14 @@ TEST(BlindHorizon, NeverFurtherThanTheNormalTurnsMaxTurn) {
   EXPECT_DOUBLE_EQ(h.allowed_mm(), 50.0);  // the learned horizon is not the curvature's
 }
 
-TEST(BlindHorizon, RemembersTheSharpestCurvatureSeenAtAContactUntilReset) {
+TEST(BlindHorizon, TakesTheSharperOfTheRateNowAndTheSharpestSeen) {
+  // The sharpest turn rate seen is the predictor's memory (TurnMemory): the horizon takes it as
+  // given, and the rate at the newest contact where that is sharper.
   BlindHorizon h(params());
   EXPECT_DOUBLE_EQ(h.update(input(0.0, 40.0, 0.1, 0.16), 0.0), 50.0);  // 8 / 0.16
-  // Flat now, and flat ahead: still the curvature seen.
-  EXPECT_DOUBLE_EQ(h.update(input(0.0, 40.0, 0.0, 0.0), 0.0), 50.0);
   EXPECT_DOUBLE_EQ(h.turn_seen_deg_per_mm(), 0.16);
-  EXPECT_DOUBLE_EQ(h.update(input(0.0, 40.0, 0.2, 0.0), 0.0), 40.0);  // sharper ahead: that one
-  h.reset();
-  EXPECT_DOUBLE_EQ(h.turn_seen_deg_per_mm(), 0.0);
-  EXPECT_DOUBLE_EQ(h.update(input(0.0, 40.0, 0.0, 0.0), 0.0), 50.0);
+  EXPECT_DOUBLE_EQ(h.update(input(0.0, 40.0, 0.2, 0.16), 0.0), 40.0);  // sharper now: that one
+  EXPECT_DOUBLE_EQ(h.update(input(0.0, 40.0, 0.0, 0.0), 0.0), 50.0);   // forgotten: none
 }
 
 TEST(BlindHorizon, AnUnusableErrorStopsIt) {

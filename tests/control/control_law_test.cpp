@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 namespace contourd::control {
@@ -258,13 +259,28 @@ TEST(ControlLaw, PredictiveMotionPrioritySlowsOnlyForLargeMeasuredErrors) {
 
 TEST(ControlLaw, PredictiveSpeedKeepsTheCommandWithinTheBlindHorizon) {
   // Full stick, 100 mm/s: the command would execute 100 x (0.75 + 0.15) = 90 mm beyond the
-  // newest contact; the horizon starts at 50 mm and grows 10 mm/s x 0.15 s in this error-free
-  // cycle: s = 51.5 / 90.
+  // newest contact; the horizon starts at 50 mm and, on a surface that has not turned, does not
+  // grow (a flat lead-in is no licence): s = 50 / 90.
   ControlLaw law(p_gains(0.3), motion(Mode::shared), period, predictive());
   const ControlOutput o =
       law.step(predicted(stick(1, 0, true, 0, 0, 0), 0, 0, 0, 0, 0, 0, /*ahead_mm=*/80.0));
-  EXPECT_NEAR(o.s, 51.5 / 90.0, 1e-9);
-  EXPECT_NEAR(o.speed_mm_s, 100.0 * 51.5 / 90.0, 1e-9);
+  EXPECT_NEAR(o.s, 50.0 / 90.0, 1e-9);
+  EXPECT_NEAR(o.speed_mm_s, 100.0 * 50.0 / 90.0, 1e-9);
+  // Seen turning at 0.05 deg/mm, it grows 10 mm/s x 0.15 s in this error-free cycle: 51.5 mm.
+  ControlInput turned = predicted(stick(1, 0, true, 0, 0, 0), 0, 0, 0, 0, 0, 0, 80.0);
+  turned.prediction->curvature_seen_per_mm = deg_to_rad(0.05);
+  ControlLaw grown(p_gains(0.3), motion(Mode::shared), period, predictive());
+  EXPECT_NEAR(grown.step(turned).s, 51.5 / 90.0, 1e-9);
+}
+
+TEST(ControlLaw, PredictiveSpeedKeepsACurvatureChangeWithinItsError) {
+  // A turn rate changing at 0.004 deg/mm per mm (the fastest seen) leaves the normal
+  // 0.002 d^2 deg off after d: within 6 deg for d = sqrt(2 x 6 / 0.004) = 54.8 mm. At 100 mm/s
+  // the command executes 90 mm ahead; the horizon allows 50: s = 50 / 90 x 54.8 / 90.
+  ControlInput in = predicted(stick(1, 0, true, 0, 0, 0), 0, 0, 0, 0, 0, 0, 80.0);
+  in.prediction->curvature_change_per_mm2 = deg_to_rad(0.004);
+  ControlLaw law(p_gains(0.3), motion(Mode::shared), period, predictive());
+  EXPECT_NEAR(law.step(in).s, 50.0 / 90.0 * std::sqrt(2.0 * 6.0 / 0.004) / 90.0, 1e-9);
 }
 
 }  // namespace

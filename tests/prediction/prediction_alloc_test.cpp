@@ -54,6 +54,7 @@ TEST(ToolPredictorAlloc, NoHeapCallInAThousandCyclesOfThePredictiveLaw) {
   PredictionParams params;
   params.enabled = true;
   params.lag_source = LagSource::robot;  // measured from the path frames below
+  params.tool_stroke_mm = 50.0;          // the readings below (up to 5 mm) far from its end stops
   AxisGains gains;
   for (PidParams* k : {&gains.dz, &gains.theta_x, &gains.theta_y}) {
     k->P = 0.1;
@@ -82,19 +83,26 @@ TEST(ToolPredictorAlloc, NoHeapCallInAThousandCyclesOfThePredictiveLaw) {
     predicted += out.predicted ? 1 : 0;
     const auto seq = static_cast<std::uint32_t>(k);
     predictor.command_sent(seq,
-                           ChainStep{out.ddx_mm, out.ddy_mm, out.ddz_mm, 5.0, out.dtheta_x_deg,
-                                     out.dtheta_y_deg, true},
+                           ChainStep{out.ddx_mm, out.ddy_mm, out.ddz_mm, out.dz_mm,
+                                     out.dtheta_x_deg, out.dtheta_y_deg, true},
                            t);
-    predictor.robot_target(seq, predictor.chain().end().mid_mm, predictor.chain().end().rot, t);
-    // The path frame: the planner 0.3 s behind, its TCP that of the newest tool (dz 5 mm).
+    // The status: the target after it, the TCP of its tool (the extension it was sent with).
+    const ChainPose& end = predictor.chain().end();
+    predictor.robot_target(seq, end.mid_mm + end.rot * Vec3(0, 0, out.dz_mm), end.rot, t);
+    // The path frame: the planner 0.3 s behind, its TCP that of the newest tool.
     ChainPose planned;
     predictor.chain().at(t - 0.3, planned);
-    predictor.robot_path(seq, planned.mid_mm + planned.rot * Vec3(0, 0, 5.0), planned.rot, t);
+    predictor.robot_path(seq, planned.mid_mm + planned.rot * Vec3(0, 0, out.dz_mm), planned.rot, t);
   }
   counting = false;
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(frees, 0u);
-  EXPECT_GT(predicted, 900);                  // the predictive law is what ran
+  // Both the predictive step and its fallback ran. This synthetic 10 Hz loop (3 cycles of lag,
+  // no noise) is not stable: the tool oscillates about the floor by a growing millimetre or two
+  // (with the earlier predictor too, once its statuses carry the TCP they describe), and once
+  // the heights are no smooth surface the fit refuses them and the paper's law runs.
+  EXPECT_GT(predicted, 500);
+  EXPECT_LT(predicted, 1000);
   EXPECT_NEAR(predictor.lag_s(), 0.3, 1e-6);  // measured
 }
 

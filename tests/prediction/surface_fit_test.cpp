@@ -51,6 +51,44 @@ TEST(SurfaceFit, ATiltedPlaneIsPredictedExactlyAhead) {
   EXPECT_NEAR(p.span_mm, 60.0, 1e-9);
 }
 
+TEST(SurfaceFit, AnchoredItStartsFromTheNewestSamplesOwnPointAndSlope) {
+  // A parabola h = x^2 / 400 sampled to x = 0, the newest sample 0.3 mm high and its normal
+  // 1 deg off (a bump the fit smooths over): anchored, the prediction ahead is that sample's
+  // point and slope plus the parabola's curvature, h(a) = 0.3 + tan(1 deg) a + a^2 / 400.
+  const Profile parabola{[](double x) { return x * x / 400.0; },
+                         [](double x) { return x / 200.0; }};
+  SurfaceFitLimits limits;
+  limits.anchor_newest = true;
+  limits.max_rms_residual_mm = 10.0;
+  limits.max_rms_normal_error_deg = 10.0;
+  SurfaceFit fit(limits);
+  for (double x = -60.0; x < -1.0; x += 2.0) fit.add(sample_at(parabola, x));
+  const double tilt = std::tan(deg_to_rad(1.0));
+  fit.add(SurfaceSample{Vec3(0.0, 0.0, 0.3), Vec3(-tilt, 0.0, 1.0).normalized()});
+  const SurfacePrediction p = fit.predict(Vec3::Zero(), along_x, up_z, 20.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  // The fit over 31 samples is the parabola to within the newest one's pull.
+  EXPECT_NEAR(p.height_mm, 0.3 + tilt * 20.0 + 400.0 / 400.0, 0.05);
+  EXPECT_NEAR(p.slope, tilt + 20.0 / 200.0, 0.005);
+  const SurfacePrediction at_newest = fit.predict(Vec3::Zero(), along_x, up_z, 0.0);
+  EXPECT_NEAR(at_newest.height_mm, 0.3, 1e-9);  // exactly the sample
+  EXPECT_NEAR(at_newest.slope, tilt, 1e-9);
+}
+
+TEST(SurfaceFit, BeyondCurveAheadTheProfileGoesOnAlongItsTangent) {
+  // The parabola h = x^2 / 400 up to x = 0, predicted 40 mm ahead with its curvature allowed for
+  // 10 mm only: at 10 mm h = 0.25 and the slope 0.05; from there a straight line.
+  const Profile parabola{[](double x) { return x * x / 400.0; },
+                         [](double x) { return x / 200.0; }};
+  const SurfaceFit fit = sampled(parabola, -60.0, 0.0, 2.0);
+  const SurfacePrediction p = fit.predict(Vec3::Zero(), along_x, up_z, 40.0, 80.0, 10.0);
+  ASSERT_TRUE(p.ok()) << to_string(p.status);
+  EXPECT_NEAR(p.slope, 0.05, 1e-6);
+  EXPECT_NEAR(p.height_mm, 0.25 + 0.05 * 30.0, 1e-6);
+  const SurfacePrediction full = fit.predict(Vec3::Zero(), along_x, up_z, 40.0);
+  EXPECT_NEAR(full.height_mm, 4.0, 1e-6);  // unbounded: the parabola itself
+}
+
 TEST(SurfaceFit, ASampleCountsByItsWeight) {
   // A plane at height 0, and one more sample 2 mm above it with its normal tilted: at full
   // weight it pulls the fit; at weight 1e-9 it does not (to within its weight); and the weighted

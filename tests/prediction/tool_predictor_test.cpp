@@ -19,6 +19,9 @@ PredictionParams enabled(double lag_s) {
   p.enabled = true;
   p.lag_source = LagSource::configured;
   p.lag_s = lag_s;
+  // A tool whose end stops the readings below never come near (they are checked on their own).
+  p.tool_stroke_mm = 50.0;
+  p.tool_joint_range_deg = 60.0;
   return p;
 }
 
@@ -101,21 +104,78 @@ TEST(ToolPredictor, PredictsATiltedPlaneWhereTheCommandWillExecute) {
 }
 
 TEST(ToolPredictor, RefusesHeightsNoSmoothSurfaceFits) {
-  // A level floor under normals that say so, but heights that jump 4 mm from one contact to
-  // the next: the fit's reason is the telemetry's.
+  // A level floor under normals that say so, but heights that go up and down by 0.9 mm from one
+  // contact to the next (less than a step, 1 mm): no smooth profile fits them, and the fit's
+  // reason is the telemetry's.
+  ToolPredictor p(enabled(0.3));
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  const double wave_mm[] = {0.0, 0.9, 1.8, 0.9};
+  for (int k = 1; k <= 12; ++k) {
+    const double t = 0.1 * k;
+    p.command_sent(static_cast<std::uint32_t>(k), translation(10.0, 0.0, 0.0), t);
+    p.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5), down, t);
+    p.observe(3.0 + wave_mm[k % 4], 0.0, 0.0, t + 0.01);
+  }
+  const ToolPrediction pr = p.predict(Vec3::Zero());
+  EXPECT_EQ(pr.status, PredictionStatus::fit_refused);
+  EXPECT_EQ(pr.fit, SurfaceFitStatus::poor_heights);
+  EXPECT_STREQ(to_string(pr), "poor_heights");
+  EXPECT_GT(pr.rms_residual_mm, 0.5);
+}
+
+TEST(ToolPredictor, StartsTheSurfaceOverAtAStep) {
+  // The same floor with a 3 mm step down between two contacts whose normals both say level: a
+  // height change no slope explains. The contacts before it are forgotten: the prediction after
+  // it is the level floor 3 mm lower, exactly, from the contacts after it alone.
   ToolPredictor p(enabled(0.3));
   p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
   for (int k = 1; k <= 12; ++k) {
     const double t = 0.1 * k;
     p.command_sent(static_cast<std::uint32_t>(k), translation(10.0, 0.0, 0.0), t);
     p.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5), down, t);
-    p.observe(k % 2 == 0 ? 3.0 : 7.0, 0.0, 0.0, t + 0.01);
+    p.observe(k <= 6 ? 2.0 : 5.0, 0.0, 0.0, t + 0.01);
   }
   const ToolPrediction pr = p.predict(Vec3::Zero());
-  EXPECT_EQ(pr.status, PredictionStatus::fit_refused);
-  EXPECT_EQ(pr.fit, SurfaceFitStatus::poor_heights);
-  EXPECT_STREQ(to_string(pr), "poor_heights");
-  EXPECT_GT(pr.rms_residual_mm, 1.5);
+  ASSERT_TRUE(pr.ok()) << to_string(pr);
+  EXPECT_NEAR(pr.dz_mm, 5.0, 1e-9);
+  EXPECT_LT(pr.span_mm, 60.0);  // the contacts after the step only (6 of them, 50 mm)
+}
+
+TEST(ToolPredictor, AReadingNearAnEndStopIsNoSampleAndHandsTheLawBackForOneLag) {
+  // A tool with a +-8 mm stroke and +-12 deg joints, margin 0.15: from 6.8 mm or 10.2 deg on, a
+  // reading is at an end stop. It says nothing about the surface (the tool is not following it):
+  // the law is the paper's until one lag (0.3 s) after the last such reading.
+  PredictionParams params = enabled(0.3);
+  params.tool_stroke_mm = 8.0;
+  params.tool_joint_range_deg = 12.0;
+  params.end_stop_margin = 0.15;
+  ToolPredictor p(params);
+  p.robot_target(0, Vec3(0, 0, 5), down, 0.0);
+  double t = 0.0;
+  const auto cycle = [&](int k, double dz, double theta_y) {
+    t = 0.1 * k;
+    p.command_sent(static_cast<std::uint32_t>(k), translation(10.0, 0.0, 0.0), t);
+    p.robot_target(static_cast<std::uint32_t>(k), Vec3(10.0 * k, 0, 5), down, t);
+    p.observe(dz, 0.0, theta_y, t + 0.01);
+  };
+  for (int k = 1; k <= 6; ++k) cycle(k, 2.0, 0.0);
+  ASSERT_TRUE(p.predict(Vec3::Zero()).ok());
+  cycle(7, 6.9, 0.0);  // the shaft at its end stop
+  EXPECT_EQ(p.predict(Vec3::Zero()).status, PredictionStatus::end_stop);
+  EXPECT_STREQ(to_string(p.predict(Vec3::Zero())), "end_stop");
+  for (int k = 8; k <= 10; ++k) {  // 0.1 to 0.3 s after it: still
+    cycle(k, 2.0, 0.0);
+    EXPECT_EQ(p.predict(Vec3::Zero()).status, PredictionStatus::end_stop) << k;
+  }
+  cycle(11, 2.0, 0.0);  // 0.4 s after it: the contacts since
+  const ToolPrediction after = p.predict(Vec3::Zero());
+  ASSERT_TRUE(after.ok()) << to_string(after);
+  EXPECT_NEAR(after.dz_mm, 2.0, 1e-9);
+  cycle(12, 2.0, -10.3);  // a joint at its end stop: the same
+  EXPECT_EQ(p.predict(Vec3::Zero()).status, PredictionStatus::end_stop);
+  cycle(13, 2.0, 10.1);  // short of it: a sample (the fit refuses what it cannot fit, or not)
+  cycle(14, 2.0, 0.0);
+  EXPECT_EQ(p.predict(Vec3::Zero()).status, PredictionStatus::end_stop);  // 12 was 0.2 s ago
 }
 
 TEST(ToolPredictor, MeasuresTheLagFromThePathFramesAndAddsTheServos) {

@@ -12,11 +12,12 @@ from . import cell_rig
 
 PRESETS = ("paper", "fast", "egm")
 # What the sweep runs: (name in the report, the cell's preset, the daemon keys set on top of the
-# preset's configuration). The predictive mode beside the paper's law, with each socket timing:
-# the report pairs "X" with "X, prediction".
+# preset's configuration). The predictive mode beside the paper's law, on each interface and
+# timing: the report pairs "X" with "X, prediction".
 PREDICTION = ("control.prediction.enabled=true",)
 SWEEPS = (("paper", "paper", ()), ("fast", "fast", ()), ("egm", "egm", ()),
-          ("paper, prediction", "paper", PREDICTION), ("fast, prediction", "fast", PREDICTION))
+          ("paper, prediction", "paper", PREDICTION), ("fast, prediction", "fast", PREDICTION),
+          ("egm, prediction", "egm", PREDICTION))
 WALL_TIME_SCENARIO_S = 30
 # Scenario time allowed per traverse, in multiples of length / set speed: the motion priority
 # can hold the mean speed at a third of the set speed or less.

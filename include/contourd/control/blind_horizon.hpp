@@ -11,10 +11,12 @@
 //     began: for one lag the errors come from commands sent before the first of them, which were
 //     that far ahead (the distance now has shrunk with the speed already, and dividing it again
 //     would shrink the horizon once per cycle for one cause);
-//   - while every error stays within its free level it grows by growth_mm_s, up to max_mm;
-//   - it never exceeds max_turn_deg divided by the curvature (deg/mm): the larger of the fitted
-//     one now and the largest seen at a contact since the reset. The quadratic fit cannot see a
-//     curvature still to come; a surface that has curved that sharply once may again, and a
+//   - while every error stays within its free level it grows by growth_mm_s, up to max_mm, but
+//     only once the surface has turned (0.03 deg/mm): free errors on a flat lead-in say nothing
+//     about the bump after it;
+//   - it never exceeds max_turn_deg divided by the turn rate (deg/mm): the larger of the one at
+//     the newest contact and the sharpest seen lately (the predictor's memory). The fit cannot
+//     see a curvature still to come; a surface that has curved that sharply may again, and a
 //     curvature is seen only once the tool is on it, one lag after the commands that needed it.
 //
 // The motion priority then scales the speed so that speed x (lag + cycle) stays within it.
@@ -27,8 +29,8 @@ namespace contourd::control {
 struct HorizonInput {
   double error_ratio = 0.0;      ///< the largest measured |error| over its free level
   double ahead_mm = 0.0;         ///< the distance ahead now (PredictedReadings::ahead_mm)
-  double turn_deg_per_mm = 0.0;  ///< the fitted curvature, at the newest contact and ahead
-  double seen_deg_per_mm = 0.0;  ///< the fitted curvature at the newest contact
+  double turn_deg_per_mm = 0.0;  ///< the turn rate at the newest contact
+  double seen_deg_per_mm = 0.0;  ///< the sharpest turn rate seen lately (the predictor's memory)
   double lag_s = 0.0;            ///< the robot's lag in use
 };
 
@@ -51,7 +53,7 @@ class BlindHorizon {
  private:
   PredictionParams params_;
   double allowed_mm_ = 0.0;
-  double turn_seen_deg_per_mm_ = 0.0;  ///< the largest at a contact since the reset
+  double turn_seen_deg_per_mm_ = 0.0;  ///< the newest input's seen_deg_per_mm
   double event_ahead_mm_ = 0.0;        ///< the distance ahead when the current run of errors began
   double event_left_s_ = 0.0;          ///< how much longer errors count as that run's
 };

@@ -72,6 +72,14 @@ struct PredictionParams {
   // The measured errors (what the predictions of one lag ago left).
   double measured_free_scale = 1.5;  ///< up to this many times motion.*_max they do not slow
   double measured_stop_scale = 2.3;  ///< at this many times motion.*_max the tool stands still
+  // The tool's end stops (from mid stroke / square): a reading within end_stop_margin x the range
+  // of one is not a surface sample.
+  double tool_stroke_mm = 8.0;
+  double tool_joint_range_deg = 12.0;
+  double end_stop_margin = 0.15;
+  /// A curvature changing as fast as the fastest change seen leaves the extrapolated normal off by
+  /// change x d^2 / 2 after d: the distance ahead is kept to where that stays within this.
+  double max_change_error_deg = 6.0;
   bool operator==(const PredictionParams&) const = default;
 };
 

@@ -19,6 +19,8 @@ struct PredictedReadings {
   double ahead_mm = 0.0;               ///< from the newest contact to the predicted point
   double curvature_per_mm = 0.0;       ///< the fitted profile's, newest contact and ahead
   double curvature_seen_per_mm = 0.0;  ///< ... at the newest contact
+  /// The fastest change of the curvature along the path seen since the start (rad/mm per mm).
+  double curvature_change_per_mm2 = 0.0;
 };
 
 }  // namespace contourd::control

@@ -20,6 +20,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "contourd/prediction/geometry.hpp"
 #include "contourd/prediction/surface_fit_status.hpp"
@@ -44,6 +45,9 @@ struct SurfaceFitLimits {
   double max_rms_residual_mm = 0.5;       ///< height residual, RMS over the samples
   double max_rms_normal_error_deg = 3.0;  ///< measured against fitted normal, along the travel
   double max_extrapolation = 1.0;         ///< predict at most this many spans beyond the newest
+  /// Beyond the newest sample, the newest sample's own point and normal plus the profile's
+  /// curvature terms (its height and slope there are measured; the fit's smooth them)
+  bool anchor_newest = false;
   /// Fit only the samples at most this far behind the newest along the travel (0: all of them):
   /// a quadratic describes a curved surface over a short stretch, not over the whole ring.
   double window_mm = 0.0;
@@ -60,7 +64,8 @@ struct SurfacePrediction {
   double rms_normal_error_deg = 0.0;
   double span_mm = 0.0;
   double curvature_per_mm = 0.0;  ///< |1/radius| of the profile, the most of newest and ahead
-  double curvature_newest_per_mm = 0.0;  ///< ... at the newest sample: what has been seen
+  double curvature_newest_per_mm = 0.0;         ///< ... at the newest sample: what has been seen
+  double curvature_newest_signed_per_mm = 0.0;  ///< ... signed: > 0 the surface curves towards up
   std::size_t samples = 0;
   bool ok() const { return status == SurfaceFitStatus::ok; }
 };
@@ -85,7 +90,14 @@ class SurfaceFit {
   }
   /// The same over another window (0: every sample).
   SurfacePrediction predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
-                            double ahead_mm, double window_mm) const;
+                            double ahead_mm, double window_mm) const {
+    return predict(from_mm, travel, up, ahead_mm, window_mm,
+                   std::numeric_limits<double>::infinity());
+  }
+  /// The same with the profile's curvature extrapolated at most `curve_ahead_mm` beyond the newest
+  /// sample: further on, the profile goes on along its tangent there.
+  SurfacePrediction predict(const Vec3& from_mm, const Vec3& travel, const Vec3& up,
+                            double ahead_mm, double window_mm, double curve_ahead_mm) const;
 
  private:
   const SurfaceSample& at(std::size_t i) const {  // 0: oldest

@@ -17,6 +17,7 @@ enum class PredictionStatus : std::uint8_t {
   history_short,    ///< the commanded path does not yet reach back one lag
   fit_refused,      ///< SurfaceFit refused (its status says why)
   tool_off_normal,  ///< the tool axis more than 60 deg from the predicted normal
+  end_stop,         ///< a reading at or near an end stop within the last lag: not a surface sample
   ok,
 };
 
@@ -28,6 +29,7 @@ struct ToolPrediction : private control::PredictedReadings {
   PredictionStatus status = PredictionStatus::off;
   SurfaceFitStatus fit = SurfaceFitStatus::too_few_samples;
   using PredictedReadings::ahead_mm;
+  using PredictedReadings::curvature_change_per_mm2;
   using PredictedReadings::curvature_per_mm;
   using PredictedReadings::curvature_seen_per_mm;
   using PredictedReadings::dz_end_mm;

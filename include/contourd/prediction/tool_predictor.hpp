@@ -34,6 +34,7 @@
 // tool has touched it, nor a curvature that changes within the distance ahead. When it cannot
 // predict it says why (status) and the law falls back to the paper's. Pure computation, fixed size,
 // no allocation.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -44,15 +45,28 @@
 #include "contourd/prediction/planner_track.hpp"
 #include "contourd/prediction/surface_fit.hpp"
 #include "contourd/prediction/tool_prediction.hpp"
+#include "contourd/prediction/turn_memory.hpp"
 
 namespace contourd::prediction {
 
 using control::LagSource;
 using control::PredictionParams;
 
+/// What the robot's status frames report.
+enum class StatusPoses : std::uint8_t {
+  /// The RAPID socket module: each status the target after command seq (the TCP of that
+  /// command's extension), path frames the planner's pose (protocol v1.1).
+  socket_targets,
+  /// EGM: each EgmRobot the robot's measured pose (feedBack, the fixed tool's TCP at mid stroke),
+  /// taken as the path frame; the commanded path is the references sent, which EGM takes at once
+  /// (the PC's planned pose is the chain's end, no target to anchor to).
+  egm_feedback,
+};
+
 class ToolPredictor {
  public:
-  explicit ToolPredictor(const PredictionParams& params);
+  explicit ToolPredictor(const PredictionParams& params,
+                         StatusPoses poses = StatusPoses::socket_targets);
 
   /// Forget the path and the surface (a reconnect, a stop, a fault reset).
   void reset();
@@ -78,7 +92,15 @@ class ToolPredictor {
   const PredictionParams& params() const { return params_; }
 
  private:
+  /// A step or an edge between the newest contact and `s`: the height changed by more than the
+  /// two contacts' slopes explain.
+  bool is_step(const SurfaceSample& s) const;
+  /// Beyond the newest contact the normal turns at most at the rate there (plus turn_noise_deg),
+  /// the height at most by half that curvature: a curvature that grows is not extrapolated.
+  void cap_turn(SurfacePrediction& sp, double ahead_mm) const;
+
   PredictionParams params_;
+  StatusPoses poses_;
   CommandChain chain_;
   SurfaceFit fit_;
   LagEstimate lag_;
@@ -96,6 +118,10 @@ class ToolPredictor {
   double tool_dz_mm_ = 0.0;  ///< the extension in force after the newest command
   bool have_sample_ = false;
   SurfaceSample newest_;
+  TurnMemory turns_;              ///< of the contacts since the reset (or the last step)
+  double contact_path_mm_ = 0.0;  ///< the newest contact's distance along the path, mm
+  double end_stop_t_s_ = -std::numeric_limits<double>::infinity();  ///< the newest such reading
+  double newest_read_t_s_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace contourd::prediction

@@ -52,6 +52,10 @@ control:
     max_turn_deg: 9
     measured_free_scale: 1.4
     measured_stop_scale: 2.2
+    max_change_error_deg: 5
+    tool_stroke_mm: 9
+    tool_joint_range_deg: 14
+    end_stop_margin: 0.2
 motion:
   mode: traded
   v_max_mm_s: 120
