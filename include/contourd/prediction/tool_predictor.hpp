@@ -18,9 +18,16 @@
 //      commanded path was there L_path earlier (CommandChain::locate, LagEstimate's median);
 //      L = L_path + servo_lag_s. Or L = lag_s as configured (lag_source configured). It sets the
 //      blind horizon's distance (speed x (L + cycle)).
-//   3. The surface ahead (SurfaceFit): a quadratic height profile along the travel, over the
-//      newest window_mm of the path, predicts the surface point P* and normal n* under the end of
-//      the commanded path plus this cycle's tangential step.
+//      A reading at or near an end stop of the tool (end_stop_margin of tool_stroke_mm or
+//      tool_joint_range_deg) is no sample: the fit starts over and, for one lag after it, the
+//      status is end_stop. A height change two contacts' slopes do not explain (1 mm) is a step:
+//      the fit and the turn memory start over.
+//   3. The surface ahead (SurfaceFit, anchored on the newest contact; TurnMemory, the turn rate
+//      of the normals and what is remembered of it): a quadratic (or cubic) height profile along
+//      the travel, over the newest window_mm of the path, predicts the surface point P* and
+//      normal n* under the end of the commanded path plus this cycle's tangential step. Its
+//      curvature is extrapolated only as far as it has held behind, and the normal turns at most
+//      at the rate measured at the newest contact.
 //   4. The predicted readings there, with the tool as commanded (mid point M, axes R), and the
 //      same at the end of the path before this cycle's step (one fit, two points):
 //        dz      = (M - P*) . n* / (-z . n*)          (the shaft reaches out to the surface)
