@@ -456,6 +456,10 @@ TEST_F(HmiServer, ASlowSenderIsClosedAtTheHeaderDeadline) {
   EXPECT_TRUE(closed) << "still open after " << after_s << " s";
   std::printf("a slow sender: closed after %.2f s\n", after_s);
   ::close(slow);
+  // The HMI thread counts the close as it makes it: the client may see the close first (under
+  // a sanitizer, by a scheduling slice). Wait for the count, bounded.
+  for (int i = 0; i < 200 && counters().bad_requests.load() < 1u; ++i)
+    std::this_thread::sleep_for(10ms);
   EXPECT_GE(counters().bad_requests.load(), 1u);
   EXPECT_EQ(status_of(get(port_, "/")), 200);
 }
